@@ -1,0 +1,3 @@
+"""unicontrol plant: the JSBSim plant bridge (physics, sensors, wind), the PX4 HIL exchange and the
+software Pixhawk. It never imports ``unicontrol_offboard``: it is the real world, not the controller's
+model of it."""
