@@ -485,7 +485,7 @@ def _parse(data: dict, path: Path) -> Airframe:
     elif akind == "lift_drag":
         params["wing_area_m2"] = at.param("wing_area", "m^2", lo=1e-4, hi=1e3)
         params["lift_slope_per_rad"] = at.param("lift_slope", "1/rad", lo=0.0, hi=10.0)
-        params["k_vortex"] = at.param("k_vortex", "-", lo=0.0, hi=10.0)
+        params["stall_angle_rad"] = math.radians(at.param("stall_angle", "deg", lo=1.0, hi=60.0))
         params["cd0"] = at.param("cd0", "-", lo=0.0, hi=1.0)
         params["cd90"] = at.param("cd90", "-", lo=0.0, hi=5.0)
         params["side_cd_area_m2"] = at.param("side_cd_area", "m^2", lo=0.0, hi=1e3)

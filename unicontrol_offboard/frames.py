@@ -167,5 +167,16 @@ def matvec(m: Sequence[Sequence[float]], v: Sequence[float]) -> Vec3:
     )
 
 
+def mat_t_vec(m: Sequence[Sequence[float]], v: Sequence[float]) -> Vec3:
+    """``mᵀ v`` (e.g. ``C_bi^T v_b``: body to inertial with a precomputed DCM)."""
+    r0, r1, r2 = m[0], m[1], m[2]
+    x, y, z = v[0], v[1], v[2]
+    return (
+        r0[0] * x + r1[0] * y + r2[0] * z,
+        r0[1] * x + r1[1] * y + r2[1] * z,
+        r0[2] * x + r1[2] * y + r2[2] * z,
+    )
+
+
 def norm(v: Sequence[float]) -> float:
     return math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
