@@ -1,0 +1,142 @@
+"""Mission files and reference generators (pure: no plant, no link)."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from unicontrol_offboard import frames as fr
+from unicontrol_offboard.control import State
+from unicontrol_offboard.missions.loader import MISSIONS_DIR, MissionError, load_mission
+from unicontrol_offboard.missions.metrics import compute_metrics, roll_lag_s
+from unicontrol_offboard.missions.segments import LineRef, SegmentContext
+
+ALL = sorted(p.stem for p in MISSIONS_DIR.glob("*.toml"))
+
+
+def test_required_missions_exist():
+    for name in ("quad_hover", "quad_rolling_flip_case1", "quad_rolling_flip_case2", "fw_level_flight",
+                 "fw_rolling_harrier", "fw_aggressive_turnaround"):
+        assert name in ALL
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_missions_load(name):
+    m = load_mission(name)
+    assert m.segments and m.criteria and any(s.maneuver for s in m.segments)
+
+
+def flip_segment(name):
+    m = load_mission(name)
+    seg = next(s for s in m.segments if s.kind == "rolling_flip")
+    seg.begin(SegmentContext(State(p_i=(1.0, 2.0, -15.0), q=fr.q_from_euler(0, 0, 0.4)), 0.0))
+    return m, seg
+
+
+@pytest.mark.parametrize("name,duration", [("quad_rolling_flip_case1", 1.0), ("quad_rolling_flip_case2", 0.75)])
+def test_flip_profile(name, duration):
+    m, seg = flip_segment(name)
+    assert seg.duration == pytest.approx(duration, abs=0.06)
+    ts = np.linspace(0, seg.duration, 2001)
+    ang = np.array([seg.roll_profile(t)[0] for t in ts])
+    rate = np.array([seg.roll_profile(t)[1] for t in ts])
+    assert ang[-1] == pytest.approx(2 * math.pi) and ang[0] == 0.0
+    assert np.all(np.diff(ang) >= -1e-12)  # monotone
+    # the rate is the derivative of the angle
+    assert np.allclose(np.gradient(ang, ts), rate, atol=seg.acc * (ts[1] - ts[0]) * 2)
+    assert rate.max() == pytest.approx(seg.w_max)
+    # reference: position and yaw held at the start values
+    ref = seg.reference(0.3, State())
+    assert ref.p_i == (1.0, 2.0, -15.0)
+    assert fr.euler_from_q(ref.q)[2] == pytest.approx(0.4)
+    if name.endswith("case2"):
+        assert ref.position_control is False
+        assert seg.reference(seg.duration + 0.01, State()).position_control is True
+
+
+def test_case2_gains():
+    m = load_mission("quad_rolling_flip_case2")
+    assert m.gains["K_ap"] == [110.0, 110.0, 22.0] and m.gains["K_ad"] == [20.0, 20.0, 4.0]
+
+
+def test_line_projection_and_harrier_reference():
+    line = LineRef((0.0, 0.0, -30.0), math.radians(90.0))  # east
+    p_ref, along, cross = line.project((1.0, 5.0, -29.0))
+    assert along == pytest.approx(5.0) and cross == pytest.approx(-1.0)
+    assert np.allclose(p_ref, (0.0, 5.0, -30.0))
+    m = load_mission("fw_rolling_harrier")
+    seg = next(s for s in m.segments if s.kind == "rolling_harrier")
+    seg.begin(SegmentContext(State(p_i=(0.0, 0.0, -30.0), q=fr.q_from_euler(0, 0.1, 0.0)), 0.0))
+    r = seg.reference(0.2, State(p_i=(2.0, 0.3, -30.2)))
+    assert fr.euler_from_q(r.q)[0] == pytest.approx(1.0, abs=1e-6)  # 5 rad/s × 0.2 s
+    assert r.omega_r == pytest.approx((5.0, 0.0, 0.0), rel=1e-5)
+    v_i = fr.to_inertial(r.q, r.v_r)
+    assert np.allclose(v_i, (9.0, 0.0, 0.0), atol=1e-9)
+    assert not seg.done(0.2, State(p_i=(19.0, 0.0, -30.0)))
+    assert seg.done(0.2, State(p_i=(20.5, 0.0, -30.0)))
+
+
+def test_turnaround_switches_on_vehicle_state():
+    m = load_mission("fw_aggressive_turnaround")
+    seg = next(s for s in m.segments if s.kind == "turnaround")
+    seg.begin(SegmentContext(State(p_i=(0.0, 0.0, -30.0), q=fr.q_from_euler(0, 0.1, 0.0)), math.pi / 2))
+    r = seg.reference(0.05, State(q=fr.q_from_euler(0, math.radians(30), 0)))
+    assert seg.phase == "pitch_up" and fr.euler_from_q(r.q)[1] == pytest.approx(math.pi / 2, abs=1e-6)
+    r = seg.reference(0.2, State(q=fr.q_from_euler(0, math.radians(50), 0)))
+    assert seg.phase == "inverted"
+    roll, pitch, yaw = fr.euler_from_q(r.q)
+    assert abs(roll) == pytest.approx(math.pi) and abs(fr.wrap_pi(yaw - math.pi)) < 1e-9
+    r = seg.reference(0.5, State(q=fr.q_from_euler(math.pi, math.radians(9), math.pi)))
+    assert seg.phase == "roll_out" and fr.euler_from_q(r.q)[0] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_roll_lag_by_cross_correlation():
+    t = np.arange(0, 2.0, 0.005)
+    ref = np.degrees(5.0 * t)
+    for lag in (0.0, 0.03, 0.08):
+        est = np.degrees(5.0 * np.clip(t - lag, 0, None)) + 2.0 * np.sin(9 * t)
+        assert roll_lag_s(t, (est + 180) % 360 - 180, (ref + 180) % 360 - 180) == pytest.approx(lag, abs=0.011)
+
+
+def test_metrics_on_a_synthetic_flight():
+    t = np.arange(0, 6.0, 0.005)
+    n = t.size
+    man = (t >= 1.0) & (t < 2.0)
+    p = np.zeros((n, 3))
+    p[:, 2] = -15 + np.where(t > 1, np.minimum(3.0, (t - 1) * 3), 0)  # drops 3 m
+    q_ref = np.tile([1.0, 0, 0, 0], (n, 1))
+    q = np.array([fr.q_from_euler(0, math.radians(5.0) * (1 < ti < 2), 0) for ti in t])
+    log = {"t": t, "p_i": p, "p_ref": np.tile([0, 0, -15.0], (n, 1)), "q": q, "q_ref": q_ref,
+           "omega_b": np.zeros((n, 3)), "maneuver": man}
+    m = compute_metrics(log, "hover")
+    assert m["altitude_drop_m"] == pytest.approx(3.0)
+    assert m["max_euler_error_deg"]["pitch"] == pytest.approx(5.0, abs=1e-6)
+    assert m["settled_euler_error_deg"]["pitch"] == pytest.approx(0.0, abs=1e-9)
+    assert m["final_position_error_m"] == pytest.approx(3.0)
+
+
+def write(tmp_path, text):
+    p = Path(tmp_path) / "m.toml"
+    p.write_text(text)
+    return p
+
+
+BASE = (MISSIONS_DIR / "quad_rolling_flip_case1.toml").read_text()
+
+
+@pytest.mark.parametrize("mutate,key", [
+    (lambda s: s.replace('airframe = "quadrotor"', 'airframe = "blimp"'), "mission.airframe"),
+    (lambda s: s.replace("max_rate_deg_s = 450.0", "max_rate_deg_s = \"fast\""), "segment[1].max_rate_deg_s"),
+    (lambda s: s.replace("max_rate_deg_s = 450.0\n", ""), "segment[1].max_rate_deg_s"),
+    (lambda s: s.replace('kind = "rolling_flip"', 'kind = "loop"'), "segment[1].kind"),
+    (lambda s: s.replace("maneuver = true\n", "maneuver = true\nwobble = 1\n"), "segment[1].wobble"),
+    (lambda s: s.replace("[sil]\n", "[sil]\ncolour = 1\n"), "sil.colour"),
+    (lambda s: s.replace("min = 350.0", "least = 350.0"), "criterion[0]"),
+    (lambda s: s.replace("[[segment]]", "[[segment]", 1), "<syntax>"),
+])
+def test_bad_mission_names_file_and_key(tmp_path, mutate, key):
+    p = write(tmp_path, mutate(BASE))
+    with pytest.raises(MissionError) as ei:
+        load_mission(p)
+    assert ei.value.key == key and str(p) in str(ei.value)

@@ -1,0 +1,195 @@
+"""Mission files (``missions/*.toml``): loading and validation.
+
+A mission names its airframe, gain overrides, SIL plant options and a sequence of segments (see
+``segments.py`` for the kinds) and the criteria it must meet. Errors raise :class:`MissionError`
+naming the file and the key (or the line, for TOML syntax errors).
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..airframe import AirframeError, load_airframe
+from .segments import SEGMENT_KINDS, SEGMENT_OPTIONAL, Segment
+
+MISSIONS_DIR = Path(__file__).resolve().parent.parent.parent / "missions"
+GAIN_KEYS = ("K_pp", "K_pd", "K_ap", "K_ad", "K_v", "K_hp", "K_hi", "mu")
+COMPARATORS = ("max", "min")
+
+
+class MissionError(ValueError):
+    def __init__(self, path, key: str, problem: str):
+        self.path, self.key, self.problem = str(path), key, problem
+        super().__init__(f"{path}: {key}: {problem}")
+
+
+@dataclass(frozen=True)
+class Criterion:
+    metric: str  # dotted path into the metrics dict, e.g. "max_euler_error_deg.pitch"
+    limit: float
+    comparator: str  # "max": value <= limit; "min": value >= limit
+    name: str
+
+    def check(self, value: float) -> bool:
+        if value is None or not math.isfinite(value):
+            return False
+        return value <= self.limit if self.comparator == "max" else value >= self.limit
+
+
+@dataclass(frozen=True)
+class SilOptions:
+    seed: int = 1
+    wind: str = "none"
+    initial: str = "ground"
+    sensor_noise: bool = True
+    physics_hz: float = 1000.0
+    plant_set: dict = field(default_factory=dict)
+
+
+@dataclass
+class Mission:
+    name: str
+    airframe: str
+    description: str
+    control_rate_hz: float
+    state_timeout_s: float
+    gains: dict
+    sil: SilOptions
+    segments: list[Segment]
+    criteria: list[Criterion]
+    path: str
+
+
+def _num(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _gains(d, path, key) -> dict:
+    if not isinstance(d, dict):
+        raise MissionError(path, key, "expected a table of gains")
+    out = {}
+    for k, v in d.items():
+        if k not in GAIN_KEYS:
+            raise MissionError(path, f"{key}.{k}", f"unknown gain (known: {', '.join(GAIN_KEYS)})")
+        ok = _num(v) or (k in ("K_ap", "K_ad") and isinstance(v, list) and len(v) == 3 and all(map(_num, v)))
+        if not ok:
+            raise MissionError(path, f"{key}.{k}", "expected a number" + (" or 3 numbers" if k in ("K_ap", "K_ad") else ""))
+        out[k] = v
+    return out
+
+
+def load_mission(name_or_path: str | Path) -> Mission:
+    p = Path(name_or_path)
+    if p.suffix != ".toml":
+        p = MISSIONS_DIR / f"{name_or_path}.toml"
+    if not p.is_file():
+        raise MissionError(p, "<file>", "no such mission file")
+    try:
+        data = tomllib.loads(p.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise MissionError(p, "<syntax>", str(exc)) from None
+    except UnicodeDecodeError as exc:
+        raise MissionError(p, "<file>", f"not UTF-8 text ({exc.reason})") from None
+    for k in data:
+        if k not in ("mission", "gains", "sil", "segment", "criterion"):
+            raise MissionError(p, k, "unknown key")
+    m = data.get("mission")
+    if not isinstance(m, dict):
+        raise MissionError(p, "mission", "missing [mission] table")
+    for k in m:
+        if k not in ("name", "airframe", "description", "control_rate_hz", "state_timeout_s"):
+            raise MissionError(p, f"mission.{k}", "unknown key")
+    for k in ("name", "airframe"):
+        if not isinstance(m.get(k), str):
+            raise MissionError(p, f"mission.{k}", "missing or not a string")
+    try:
+        af = load_airframe(m["airframe"])
+    except AirframeError as exc:
+        raise MissionError(p, "mission.airframe", str(exc)) from None
+    rate = m.get("control_rate_hz", 200.0)
+    if not _num(rate) or not 10.0 <= rate <= 1000.0:
+        raise MissionError(p, "mission.control_rate_hz", "expected a number in [10, 1000]")
+    timeout = m.get("state_timeout_s", 0.1)
+    if not _num(timeout) or not 0.005 <= timeout <= 10.0:
+        raise MissionError(p, "mission.state_timeout_s", "expected a number in [0.005, 10]")
+
+    sil_d = data.get("sil", {})
+    if not isinstance(sil_d, dict):
+        raise MissionError(p, "sil", "expected a table")
+    sil_kw = {}
+    for k, v in sil_d.items():
+        typ = {"seed": int, "wind": str, "initial": str, "sensor_noise": bool, "physics_hz": (int, float),
+               "plant_set": dict}.get(k)
+        if typ is None:
+            raise MissionError(p, f"sil.{k}", "unknown key")
+        if not isinstance(v, typ) or (typ is int and isinstance(v, bool)):
+            raise MissionError(p, f"sil.{k}", f"wrong type {type(v).__name__}")
+        sil_kw[k] = float(v) if k == "physics_hz" else v
+    sil = SilOptions(**sil_kw)
+
+    segs_d = data.get("segment")
+    if not isinstance(segs_d, list) or not segs_d:
+        raise MissionError(p, "segment", "a mission needs at least one [[segment]]")
+    segments = []
+    for i, s in enumerate(segs_d):
+        key = f"segment[{i}]"
+        if not isinstance(s, dict):
+            raise MissionError(p, key, "expected a table")
+        kind = s.get("kind")
+        if kind not in SEGMENT_KINDS:
+            raise MissionError(p, f"{key}.kind", f"expected one of {', '.join(SEGMENT_KINDS)}")
+        allowed = set(SEGMENT_KINDS[kind]) | set(SEGMENT_OPTIONAL[kind]) | {"kind", "name", "maneuver",
+                                                                           "position_control", "gains"}
+        for k in s:
+            if k not in allowed:
+                raise MissionError(p, f"{key}.{k}", f"unknown key for a {kind} segment")
+        for k in SEGMENT_KINDS[kind]:
+            if k not in s:
+                raise MissionError(p, f"{key}.{k}", "missing")
+        params = {}
+        for k, v in s.items():
+            if k in ("kind", "name", "maneuver", "position_control", "gains"):
+                continue
+            if k == "position_m":
+                if not (isinstance(v, list) and len(v) == 3 and all(map(_num, v))):
+                    raise MissionError(p, f"{key}.{k}", "expected 3 numbers (NED, m)")
+            elif k == "origin":
+                if v not in ("start", "previous"):
+                    raise MissionError(p, f"{key}.{k}", "expected \"start\" or \"previous\"")
+            elif not _num(v) or not math.isfinite(v):
+                raise MissionError(p, f"{key}.{k}", "expected a number")
+            elif k.endswith(("_s", "_m", "rate_deg_s", "s2", "_m_s")) and k not in ("roll_rate_deg_s",) and v < 0:
+                raise MissionError(p, f"{key}.{k}", "must not be negative")
+            params[k] = v
+        for k in ("maneuver", "position_control"):
+            if k in s and not isinstance(s[k], bool):
+                raise MissionError(p, f"{key}.{k}", "expected true or false")
+        if kind == "rolling_flip" and not (params["max_rate_deg_s"] > 0 and params["acceleration_deg_s2"] > 0):
+            raise MissionError(p, f"{key}.max_rate_deg_s", "rates must be positive")
+        segments.append(Segment(kind=kind, name=str(s.get("name", kind)), params=params,
+                                position_control=s.get("position_control", True),
+                                maneuver=s.get("maneuver", False),
+                                gains=_gains(s.get("gains", {}), p, f"{key}.gains")))
+    if not any(s.maneuver for s in segments):
+        raise MissionError(p, "segment", "no segment is marked maneuver = true (the metrics window)")
+
+    crits = []
+    for i, c in enumerate(data.get("criterion", [])):
+        key = f"criterion[{i}]"
+        if not isinstance(c, dict) or not isinstance(c.get("metric"), str):
+            raise MissionError(p, f"{key}.metric", "missing or not a string")
+        comps = [k for k in COMPARATORS if k in c]
+        if len(comps) != 1 or not _num(c[comps[0]]):
+            raise MissionError(p, key, "needs exactly one of max = N or min = N")
+        for k in c:
+            if k not in ("metric", "max", "min", "name"):
+                raise MissionError(p, f"{key}.{k}", "unknown key")
+        crits.append(Criterion(c["metric"], float(c[comps[0]]), comps[0], str(c.get("name", c["metric"]))))
+
+    return Mission(name=m["name"], airframe=af.name, description=str(m.get("description", "")),
+                   control_rate_hz=float(rate), state_timeout_s=float(timeout),
+                   gains=_gains(data.get("gains", {}), p, "gains"), sil=sil, segments=segments,
+                   criteria=crits, path=str(p))
