@@ -9,7 +9,9 @@ from .. import __version__
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="unicontrol", description=__doc__.split("\n")[0] if __doc__ else None)
+    parser = argparse.ArgumentParser(
+        prog="unicontrol",
+        description="unicontrol: one physics-based controller (Bulka & Nahon) for many aircraft through PX4")
     parser.add_argument("--version", action="version", version=f"unicontrol {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True

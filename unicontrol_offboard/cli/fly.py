@@ -1,0 +1,82 @@
+"""``unicontrol fly MISSION`` — fly a scripted maneuver over MAVLink.
+
+Without ``--connect`` it starts the embedded software HIL (software Pixhawk + JSBSim, lockstep, loopback UDP
+on free ports) and stops it afterwards. With ``--connect URL`` it flies whatever is there (a Pixhawk over
+serial, PX4 SITL over UDP) and asks before arming unless ``--yes``.
+
+Exit status: 0 the mission's criteria pass, 1 they do not (or the flight aborted), 2 bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+from pathlib import Path
+
+from ..airframe import AirframeError, load_airframe
+from ..missions.loader import MissionError, load_mission
+
+
+def add_parser(sub) -> None:
+    p = sub.add_parser("fly", help="fly a mission (default: against the embedded software HIL)", description=__doc__,
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("mission", help="mission name (missions/NAME.toml) or path to a .toml file")
+    p.add_argument("--connect", metavar="URL", help="fly a real vehicle: udp://:14540, udpin:HOST:PORT, udpout:HOST:PORT, "
+                   "tcp:HOST:PORT, serial:/dev/ttyACM0:921600 or /dev/ttyACM0:921600")
+    p.add_argument("--yes", action="store_true", help="with --connect: arm without asking")
+    p.add_argument("--report", metavar="PATH", type=Path, help="also write the JSON report here")
+    p.add_argument("--log-dir", metavar="DIR", type=Path, help="where the CSV log, .tlog, report and plots go "
+                   "(default runs/MISSION)")
+    p.add_argument("--plot", action="store_true", help="write PNG figures (position, attitude, actuators)")
+    p.add_argument("--realtime", action="store_true", help="SIL: pace the plant to the wall clock (no lockstep)")
+    p.add_argument("--seed", type=int, help="SIL: random seed (sensor noise, turbulence)")
+    p.add_argument("--wind", metavar="SPEC", help="SIL: wind, e.g. none, steady:N:E:D, turb:3, steady:2:0:0+turb:6")
+    p.add_argument("--plant-set", dest="plant_set", action="append", default=[], metavar="NAME=VALUE",
+                   help="SIL: plant parameter (model mismatch), e.g. thrust_scale=0.9")
+    p.add_argument("--rate", type=float, metavar="HZ", help="control rate (default: the mission's, 200 Hz)")
+    p.add_argument("--timeout", type=float, default=20.0, metavar="S", help="seconds to wait for the vehicle")
+    p.set_defaults(func=run)
+
+
+def _parse_sets(items: list[str]) -> dict:
+    from . import UsageError
+
+    out = {}
+    for item in items:
+        if "=" not in item:
+            raise UsageError(f"--plant-set {item!r}: expected NAME=VALUE")
+        k, v = item.split("=", 1)
+        out[k.strip()] = v.strip()
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    from . import UsageError
+    from ..runner.session_flow import FlightSetup, execute
+
+    try:
+        mission = load_mission(args.mission)
+        airframe = load_airframe(mission.airframe)
+    except (MissionError, AirframeError) as exc:
+        raise UsageError(str(exc)) from None
+    if args.rate is not None and not 10.0 <= args.rate <= 1000.0:
+        raise UsageError("--rate must be in [10, 1000] Hz")
+    sets = dict(mission.sil.plant_set)
+    sets.update(_parse_sets(args.plant_set))
+    setup = FlightSetup(
+        mission=mission, airframe=airframe, connect=args.connect, yes=args.yes,
+        log_dir=args.log_dir or Path("runs") / mission.name, report_path=args.report, plot=args.plot,
+        realtime=args.realtime, seed=mission.sil.seed if args.seed is None else args.seed,
+        wind=args.wind or mission.sil.wind, plant_set=sets, rate_hz=args.rate or mission.control_rate_hz,
+        timeout_s=args.timeout,
+    )
+
+    def on_term(signum, frame):
+        raise KeyboardInterrupt
+
+    old = signal.signal(signal.SIGTERM, on_term)
+    try:
+        return execute(setup)
+    finally:
+        signal.signal(signal.SIGTERM, old)

@@ -1,0 +1,72 @@
+"""PNG figures in the manner of the paper's Figs. 15–18 (matplotlib, headless Agg backend):
+position vs reference; roll/pitch/yaw vs reference and augmented reference; normalised actuator signals.
+Time is measured from the maneuver start, as in the paper."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..missions.metrics import euler_deg
+
+
+def plot_flight(arrays: dict, output_names: tuple[str, ...], out_dir: Path, title: str) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t = arrays["t"]
+    man = arrays["maneuver"]
+    t0 = t[np.argmax(man)] if man.any() else t[0]
+    tt = t - t0
+    paths = []
+
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 7))
+    for i, (ax, lab) in enumerate(zip(axes, ("north x (m)", "east y (m)", "down z (m)"))):
+        ax.plot(tt, arrays["p_i"][:, i], label="estimate")
+        ax.plot(tt, arrays["p_ref"][:, i], "--", label="reference")
+        ax.set_ylabel(lab)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="best")
+    axes[0].set_title(f"{title}: position")
+    axes[-1].set_xlabel("time from maneuver start (s)")
+    p = out_dir / "position.png"
+    fig.tight_layout()
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    paths.append(p)
+
+    e, er, ea = euler_deg(arrays["q"]), euler_deg(arrays["q_ref"]), euler_deg(arrays["q_aug"])
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 7))
+    for i, (ax, lab) in enumerate(zip(axes, ("roll φ (°)", "pitch θ (°)", "yaw ψ (°)"))):
+        ax.plot(tt, e[:, i], label="estimate")
+        ax.plot(tt, er[:, i], "--", label="reference")
+        ax.plot(tt, ea[:, i], ":", label="augmented reference")
+        ax.set_ylabel(lab)
+        ax.grid(True, alpha=0.3)
+    axes[0].legend(loc="best")
+    axes[0].set_title(f"{title}: attitude")
+    axes[-1].set_xlabel("time from maneuver start (s)")
+    p = out_dir / "attitude.png"
+    fig.tight_layout()
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    paths.append(p)
+
+    fig, ax = plt.subplots(1, 1, figsize=(7, 3.5))
+    for i, n in enumerate(output_names):
+        ax.plot(tt, arrays["u"][:, i], label=f"u{i + 1} {n}")
+    ax.set_ylabel("normalised signal")
+    ax.set_xlabel("time from maneuver start (s)")
+    ax.set_title(f"{title}: actuators (motors 0 idle … 1 max; servos −1 … 1)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    p = out_dir / "actuators.png"
+    fig.tight_layout()
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    paths.append(p)
+    return paths

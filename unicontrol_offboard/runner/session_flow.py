@@ -1,0 +1,124 @@
+"""One flight from start to end: open the link (starting the embedded SIL plant if no vehicle is given),
+connect, request streams, arm, enter OFFBOARD, fly, leave OFFBOARD, and write log, report and plots —
+whatever happens in between (failsafe, Ctrl-C), the logs are flushed and closed."""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from ..airframe import Airframe
+from ..link.errors import LinkError
+from ..link.session import Session
+from ..missions.loader import Mission
+from .csvlog import FlightLog
+from .flight import FlightAborted, FlightResult, StatusLine, fly_mission, safe_output
+from .report import build_report, summary_table, write_report
+from .sil import SilPlant
+
+
+@dataclass
+class FlightSetup:
+    mission: Mission
+    airframe: Airframe
+    connect: str | None = None
+    yes: bool = False
+    log_dir: Path = Path("runs")
+    report_path: Path | None = None
+    plot: bool = False
+    realtime: bool = False
+    seed: int = 1
+    wind: str = "none"
+    plant_set: dict = field(default_factory=dict)
+    rate_hz: float = 200.0
+    timeout_s: float = 20.0
+    quiet: bool = False
+
+
+def _confirm(link, setup: FlightSetup) -> bool:
+    if setup.yes:
+        return True
+    if not sys.stdin or not sys.stdin.isatty():
+        print("unicontrol: refusing to arm a real vehicle without confirmation (no terminal); use --yes",
+              file=sys.stderr)
+        return False
+    with link.keepalive():
+        answer = input(f"Arm {link.vehicle} at {setup.connect} and fly {setup.mission.name}? [y/N] ")
+    return answer.strip().lower() in ("y", "yes")
+
+
+def execute(setup: FlightSetup) -> int:
+    m, af = setup.mission, setup.airframe
+    out = setup.log_dir
+    out.mkdir(parents=True, exist_ok=True)
+    status = StatusLine(sys.stderr) if not setup.quiet else StatusLine(open("/dev/null", "w"))
+    log = FlightLog(out / "flight.csv", af.outputs)
+    safe = safe_output(af)
+    plant = None
+    link = None
+    result = FlightResult(False, None, 0.0, 0.0, 0)
+    extra: dict = {"link": setup.connect or "embedded SIL (software Pixhawk + JSBSim, lockstep)" if not setup.realtime
+                   else setup.connect or "embedded SIL (real time)"}
+    exit_code = 1
+    try:
+        url = setup.connect or "udpin:127.0.0.1:0"
+        link = Session.open(url, tlog=str(out / "flight.tlog"), safe_controls=tuple(safe) + (0.0,) * (8 - len(safe)))
+        if setup.connect is None:
+            port = link.transport.local_address[1]
+            plant = SilPlant(af.name, port, seed=setup.seed, wind=setup.wind, initial=m.sil.initial,
+                             sets=setup.plant_set, lockstep=not setup.realtime, log_path=out / "plant.log",
+                             physics_hz=m.sil.physics_hz, sensor_noise=m.sil.sensor_noise).start()
+            extra["sil"] = {"seed": setup.seed, "wind": setup.wind, "initial": m.sil.initial,
+                            "plant_set": setup.plant_set, "plant_command": " ".join(plant.cmd)}
+        link.connect(timeout_s=setup.timeout_s)
+        status.event(f"connected: {link.vehicle}")
+        link.request_streams(rate_hz=setup.rate_hz)
+        if setup.connect is not None and not _confirm(link, setup):
+            result.abort_reason = "not confirmed"
+            return 1
+        link.hold_setpoint(safe)
+        link.arm()
+        link.start_offboard(safe)
+        link.hold_setpoint(None)
+        status.event(f"armed, OFFBOARD: flying {m.name} ({len(m.segments)} segments)")
+        try:
+            result = fly_mission(link, m, af, log, status=status)
+        except FlightAborted as exc:
+            result = exc.result
+            status.event(f"aborted: {exc.reason}")
+    except KeyboardInterrupt:
+        result.abort_reason = "interrupted (SIGINT/SIGTERM)"
+        status.event("interrupted: leaving offboard, closing logs")
+        exit_code = 130
+    except LinkError as exc:
+        result.abort_reason = f"link: {exc}"
+        status.event(f"unicontrol: {exc}")
+        if plant is not None and not plant.alive():
+            status.event("the SIL plant exited:\n" + plant.output_tail())
+    finally:
+        if link is not None:
+            try:
+                link.close()
+            except Exception as exc:  # noqa: BLE001 — closing must not hide the flight's outcome
+                status.event(f"while closing the link: {exc}")
+        if plant is not None:
+            plant.stop()
+        log.close()
+    arrays = log.arrays()
+    report = build_report(m, result, arrays, extra)
+    write_report(report, out / "report.json")
+    if setup.report_path is not None:
+        write_report(report, setup.report_path)
+    if setup.plot and arrays:
+        from .plots import plot_flight
+
+        paths = plot_flight(arrays, af.outputs, out, m.name)
+        status.event("plots: " + ", ".join(str(p) for p in paths))
+    if not setup.quiet:
+        print(summary_table(report))
+        print(f"log: {out / 'flight.csv'}  tlog: {out / 'flight.tlog'}  report: {out / 'report.json'}")
+    if exit_code == 130:
+        return 130
+    return 0 if report["passed"] else 1
