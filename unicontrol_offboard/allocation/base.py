@@ -1,0 +1,318 @@
+"""The common allocation interface (Sect. 4): operating point, result, and the per-step machinery.
+
+Wrench ``w = [f^c, m_x, m_y, m_z]`` — force along f̂_b (N) and moment in F_b (FRD, N·m), Eq. (63).
+Effectiveness variables ``x`` (one per output, in ``airframe.outputs`` order, the paper's choice):
+
+* propeller: ``u²`` in RPM² (Eq. 58 is linear in u²),
+* control surface: deflection in degrees (Eq. 60),
+* flapping surface: its mean thrust ``g(u)`` in N (Eq. 62); the frequency is ``g⁻¹(x)`` (Eq. 76).
+
+Each airframe module defines its effectiveness ``B(op)`` (``w = B x``) exactly once, as a pure
+function of its geometry and the operating point ``op`` (advance ratios J, slipstream speeds v_s,
+wing tilt γ). Allocation, achieved wrench, tests and the CLI all use that function.
+
+Per call of :meth:`Allocator.allocate` (``dt`` = time since the previous call):
+
+1. advance each slipstream filter by ``dt`` (input held since the previous call, exact ZOH), floor it
+   at the hover slipstream → ``v_s``; J from Eq. (59) with the previous step's speeds → ``op``;
+2. solve for ``x`` within the limits (airframe module: square inverse + sequential desaturation, or
+   the tilt-wing QP);
+3. achieved wrench ``B(op) x``; signals, PX4-normalised signals; remember the speeds (for J) and the
+   slipstream of the commanded thrusts (Eq. 61, next filter input).
+
+Normalisation (PX4 outputs): motors ``(rpm − idle)/(max − idle)`` ∈ [0, 1] (linear in speed),
+servos ``δ/δ_max`` ∈ [−1, 1], flapper ``f/f_max``.
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+from dataclasses import dataclass
+from typing import Sequence
+
+import numpy as np
+
+from ..airframe import RHO_SEA_LEVEL_KG_M3, Airframe
+from ..control.types import NonFiniteInputError
+from ..frames import GRAVITY_M_S2, Vec3
+from .actuators import SecondOrderLowPass, advance_ratio, hover_slipstream_floor, slipstream_speed
+from .desaturation import DEFAULT_AXIS_PRIORITY, check_priority
+from .geometry import Matrix
+
+
+@dataclass(frozen=True)
+class OperatingPoint:
+    """What the effectiveness depends on besides geometry."""
+
+    j: tuple[float, ...]  # advance ratio per rotor (airframe.rotors order), Eq. (59)
+    v_s: tuple[float, ...]  # filtered, floored slipstream per surface (airframe.surfaces order), m/s
+    gamma_rad: float | None = None  # wing tilt γ (tilt-wing only)
+
+    @classmethod
+    def _make(cls, j, v_s, gamma_rad) -> "OperatingPoint":
+        """Fast constructor for the control loop (fills the instance dict directly; same result)."""
+        obj = object.__new__(cls)
+        obj.__dict__.update(j=j, v_s=v_s, gamma_rad=gamma_rad)
+        return obj
+
+
+@dataclass(frozen=True)
+class AllocationResult:
+    names: tuple[str, ...]  # airframe.outputs
+    signals: tuple[float, ...]  # RPM / deg / Hz, outputs order
+    units: tuple[str, ...]
+    normalized: tuple[float, ...]  # PX4 style, see module docstring
+    commanded_force: float
+    commanded_moment: Vec3
+    achieved_force: float  # B(op) x of the limited signals, same effectiveness
+    achieved_moment: Vec3
+    saturated: bool
+    saturated_flags: tuple[bool, ...]  # output held at one of its limits
+    variables: tuple[float, ...]  # x: u² (RPM²) / deg / flapper thrust (N)
+    feasible: bool | None = None  # tilt-wing QP: commanded wrench achievable within limits
+
+    @classmethod
+    def _make(cls, names, signals, units, normalized, commanded_force, commanded_moment, achieved_force,
+              achieved_moment, saturated, saturated_flags, variables, feasible) -> "AllocationResult":
+        """Fast constructor for the control loop (fills the instance dict directly; same result)."""
+        obj = object.__new__(cls)
+        obj.__dict__.update(
+            names=names, signals=signals, units=units, normalized=normalized, commanded_force=commanded_force,
+            commanded_moment=commanded_moment, achieved_force=achieved_force, achieved_moment=achieved_moment,
+            saturated=saturated, saturated_flags=saturated_flags, variables=variables, feasible=feasible)
+        return obj
+
+
+def _raise_nonfinite(f_c, m_c, v_b, dt) -> None:
+    for name, vals in (("f_c", (f_c,)), ("m_c", m_c), ("v_b", v_b), ("dt", (dt,))):
+        for v in vals:
+            if not math.isfinite(v):
+                raise NonFiniteInputError(f"allocation input {name} contains a non-finite value: {tuple(vals)!r}")
+    raise NonFiniteInputError("allocation inputs overflow")
+
+
+class Allocator:
+    """Base class: state (filters, previous speeds) and the per-step template. Subclasses give
+    :meth:`effectiveness` and :meth:`_solve`."""
+
+    kind = ""
+
+    def __init__(self, airframe: Airframe, axis_priority: Sequence[Sequence[int]] | None = None):
+        af = self.airframe = airframe
+        if not hasattr(self, "_f_hat"):
+            self._f_hat: Vec3 = af.force_axis_b
+        self.axis_priority = check_priority(axis_priority or DEFAULT_AXIS_PRIORITY)
+        self.names = af.outputs
+        idx = {name: i for i, name in enumerate(af.outputs)}
+        self.n = len(af.outputs)
+        self.rotor_outputs = tuple(idx[r.name] for r in af.rotors)
+        self.surface_outputs = tuple(idx[s.name] for s in af.surfaces)
+        self.flapper_output = idx[af.flapper.name] if af.flapper is not None else None
+        p, fl = af.propeller, af.flapper
+        lo, hi, units = [0.0] * self.n, [0.0] * self.n, [""] * self.n
+        for i in self.rotor_outputs:
+            lo[i], hi[i], units[i] = p.idle_rpm ** 2, p.max_rpm ** 2, "RPM"
+        for s, i in zip(af.surfaces, self.surface_outputs):
+            lo[i], hi[i], units[i] = -s.max_deflection_deg, s.max_deflection_deg, "deg"
+        if fl is not None:
+            i = self.flapper_output
+            lo[i], hi[i], units[i] = fl.g(fl.min_hz), fl.g(fl.max_hz), "Hz"
+        self.lo, self.hi, self.units = tuple(lo), tuple(hi), tuple(units)
+        self._kind_of = tuple("r" if i in self.rotor_outputs else "s" if i in self.surface_outputs else "f"
+                              for i in range(self.n))
+        self._no_flags = (False,) * self.n
+        # slipstream sources (Eq. 61): the rotor named by each surface, else the flapping wing
+        n_thr = len(af.rotors) if af.rotors else 1
+        self._sources: list[str] = []
+        surf_src = []
+        for s in af.surfaces:
+            src = s.slipstream_rotor or (fl.name if fl is not None else None)
+            if src is None:
+                raise ValueError(f"{af.source_path}: surface {s.name!r} has no slipstream source")
+            if src not in self._sources:
+                self._sources.append(src)
+            surf_src.append(self._sources.index(src))
+        self._surface_source = tuple(surf_src)
+        rotor_index = {r.name: k for k, r in enumerate(af.rotors)}
+        self._source_out = tuple(idx[s] for s in self._sources)
+        self._source_rotor = tuple(rotor_index.get(s) for s in self._sources)
+        self._source_area = tuple(p.disk_area_m2 if s in rotor_index else math.pi * fl.stroke_radius_m ** 2
+                                  for s in self._sources)
+        self._source_floor = tuple(hover_slipstream_floor(af.mass_kg, n_thr, a, GRAVITY_M_S2)
+                                   for a in self._source_area)
+        self._source_2_over_rho_a = tuple(2.0 / (RHO_SEA_LEVEL_KG_M3 * a) for a in self._source_area)
+        self._n_thrusters = n_thr
+        self._filters = [SecondOrderLowPass() for _ in self._sources]
+        # fast paths: J only matters when k_t or k_q is a polynomial in J (else it is not computed and
+        # reported as 0); with neither J nor slipstream the operating point is a constant.
+        self._j_matters = p is not None and (len(p.k_t_poly) > 1 or len(p.k_q_poly) > 1)
+        self._j_zero = (0.0,) * len(af.rotors)
+        self._all_rotors = len(self.rotor_outputs) == self.n
+        if self._all_rotors:
+            self._idle_rpm, self._inv_rpm_range = p.idle_rpm, 1.0 / (p.max_rpm - p.idle_rpm)
+        self._const_op = None
+        if not self._j_matters and not self._filters and self._gamma() is None:
+            self._const_op = OperatingPoint(self._j_zero, (), None)
+        self.reset()
+
+    # ---------------------------------------------------------------------------------------- api
+    @property
+    def force_axis_b(self) -> Vec3:
+        """f̂_b, the body force axis (tilt-wing: at the current tilt γ)."""
+        return self._f_hat
+
+    @property
+    def operating_point(self) -> OperatingPoint | None:
+        """The operating point of the last :meth:`allocate` call (None after :meth:`reset`)."""
+        return self._op
+
+    def reset(self) -> None:
+        """Forget the previous speeds and the slipstream filter state (next call starts settled)."""
+        self._started = False
+        self._op: OperatingPoint | None = None
+        self._prev_sig: tuple[float, ...] = (0.0,) * self.n
+        self._vs_in = [0.0] * len(self._sources)
+        self._v_bl = 0.0
+
+    def effectiveness(self, op: OperatingPoint) -> Matrix:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def effectiveness_matrix(self, op: OperatingPoint | None = None) -> np.ndarray:
+        """``B(op)`` as a 4×n array (rows force, roll, pitch, yaw; columns in output order)."""
+        if op is None:
+            op = self._op if self._op is not None else self.hover_operating_point()
+        return np.array(self.effectiveness(op), dtype=float)
+
+    def hover_operating_point(self) -> OperatingPoint:
+        """J = 0 and every slipstream at its hover floor (γ as currently set)."""
+        v = tuple(self._source_floor[k] for k in self._surface_source)
+        return OperatingPoint((0.0,) * len(self.airframe.rotors), v, self._gamma())
+
+    def variables(self, signals: Sequence[float]) -> tuple[float, ...]:
+        """Signals (RPM / deg / Hz) → effectiveness variables (RPM² / deg / N)."""
+        fl = self.airframe.flapper
+        return tuple(u * u if k == "r" else (fl.g(u) if k == "f" else float(u))
+                     for u, k in zip(signals, self._kind_of))
+
+    def allocate(self, f_c: float, m_c: Sequence[float], v_b: Sequence[float], dt: float) -> AllocationResult:
+        """One allocation step for force ``f_c`` (N along f̂_b) and moment ``m_c`` (N·m, FRD) at body
+        velocity ``v_b`` (m/s, FRD); ``dt`` (s) is the time since the previous call."""
+        mx, my, mz = m_c
+        vx, vy, vz = v_b
+        if not math.isfinite(f_c + mx + my + mz + vx + vy + vz + dt):
+            _raise_nonfinite(f_c, m_c, v_b, dt)
+        if not dt > 0.0:
+            raise ValueError(f"allocation dt must be positive, got {dt!r}")
+        m = (float(mx), float(my), float(mz))
+        op = self._advance(float(f_c), vx, vy, vz, dt)
+        x, flags, feasible = self._solve(float(f_c), m, op)
+        return self._finish(float(f_c), m, op, x, flags, feasible)
+
+    def steady_state(self, f_c: float, m_c: Sequence[float], v_b: Sequence[float] = (0.0, 0.0, 0.0),
+                     dt: float = 2.0, max_steps: int = 200, rel_tol: float = 1e-10) -> AllocationResult:
+        """Allocation with the slipstream filter settled and J consistent with the speeds: reset, then
+        repeat :meth:`allocate` with a long ``dt`` (the exact-ZOH filter settles in one step,
+        e^(−ζω·2 s) ≈ 2·10⁻⁸) until the signals stop changing."""
+        self.reset()
+        res = self.allocate(f_c, m_c, v_b, dt)
+        for _ in range(max_steps):
+            nxt = self.allocate(f_c, m_c, v_b, dt)
+            if all(abs(a - b) <= rel_tol * (1.0 + abs(b)) for a, b in zip(nxt.signals, res.signals)):
+                return nxt
+            res = nxt
+        return res
+
+    # ---------------------------------------------------------------------------------- internals
+    def _gamma(self) -> float | None:
+        return None
+
+    def _start(self, f_c: float, v_bl: float) -> None:
+        """First call after reset: speeds for an even share of f_c, filters at rest at its slipstream."""
+        p, share = self.airframe.propeller, max(f_c, 0.0) / self._n_thrusters
+        sig = [0.0] * self.n
+        if p is not None:
+            x0 = min(max(share / p.k_t(0.0), p.idle_rpm ** 2), p.max_rpm ** 2)
+            for i in self.rotor_outputs:
+                sig[i] = math.sqrt(x0)
+        self._prev_sig = tuple(sig)
+        for k, filt in enumerate(self._filters):
+            v = max(self._source_floor[k], slipstream_speed(v_bl, share, self._source_area[k]))
+            self._vs_in[k] = v
+            filt.reset(v)
+        self._started = True
+
+    def _advance(self, f_c: float, vx: float, vy: float, vz: float, dt: float) -> OperatingPoint:
+        """Step 1 of the module docstring: the operating point of this call."""
+        fh = self._f_hat
+        if not self._started:
+            self._start(f_c, vx * fh[0] + vy * fh[1] + vz * fh[2])
+        if self._const_op is not None:
+            return self._const_op
+        self._v_bl = vx * fh[0] + vy * fh[1] + vz * fh[2]
+        if self._j_matters:
+            p = self.airframe.propeller
+            speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+            r, jm, prev = p.radius_m, p.j_max, self._prev_sig
+            j = tuple([advance_ratio(speed, prev[i], r, jm) for i in self.rotor_outputs])
+        else:
+            j = self._j_zero
+        if self._filters:
+            v_src = [filt.step(u, dt) for filt, u in zip(self._filters, self._vs_in)]
+            v_s = tuple([v if v > fl else fl for v, fl in
+                         ((v_src[k], self._source_floor[k]) for k in self._surface_source)])
+        else:
+            v_s = ()
+        return OperatingPoint._make(j, v_s, self._gamma())
+
+    def _effectiveness_now(self, op: OperatingPoint) -> Matrix:
+        return self.effectiveness(op)
+
+    def _solve(self, f_c: float, m: Vec3, op: OperatingPoint
+               ) -> tuple[tuple[float, ...], tuple[bool, ...], bool | None]:  # pragma: no cover
+        raise NotImplementedError
+
+    def _finish(self, f_c: float, m: Vec3, op: OperatingPoint, x: tuple[float, ...],
+                flags: tuple[bool, ...], feasible: bool | None) -> AllocationResult:
+        """Step 3 of the module docstring."""
+        ach = self._achieved(op, x)
+        if self._all_rotors:
+            sig = tuple(map(math.sqrt, x))
+            idle, k = self._idle_rpm, self._inv_rpm_range
+            nrm = tuple([(u - idle) * k for u in sig])
+        else:
+            sig, nrm = self._signals(x)
+        self._prev_sig = sig
+        if self._source_out:  # Eq. (61) with the commanded thrust → next filter input
+            p, v2 = self.airframe.propeller, self._v_bl * self._v_bl
+            for k, i in enumerate(self._source_out):
+                r = self._source_rotor[k]
+                thrust = p.k_t(op.j[r]) * x[i] if r is not None else x[i]
+                v = math.sqrt(v2 + (thrust if thrust > 0.0 else 0.0) * self._source_2_over_rho_a[k])
+                self._vs_in[k] = v if v > self._source_floor[k] else self._source_floor[k]
+        self._op = op
+        return AllocationResult._make(self.names, sig, self.units, nrm, f_c, m, ach[0], (ach[1], ach[2], ach[3]),
+                                      feasible is False or True in flags, flags, x, feasible)
+
+    def _achieved(self, op: OperatingPoint, x: Sequence[float]) -> list[float]:
+        """``B(op) x`` — the wrench the limited variables produce."""
+        b = self._effectiveness_now(op)
+        if self.n == 4:
+            x0, x1, x2, x3 = x
+            return [r[0] * x0 + r[1] * x1 + r[2] * x2 + r[3] * x3 for r in b]
+        return [sum(map(operator.mul, row, x)) for row in b]
+
+    def _signals(self, x: Sequence[float]) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """Variables → (signals, normalised signals), see the module docstring."""
+        sig, nrm = list(x), [0.0] * self.n
+        p, fl = self.airframe.propeller, self.airframe.flapper
+        for i in self.rotor_outputs:
+            u = sig[i] = math.sqrt(x[i])
+            nrm[i] = (u - p.idle_rpm) / (p.max_rpm - p.idle_rpm)
+        for i in self.surface_outputs:
+            nrm[i] = x[i] / self.hi[i]
+        if fl is not None:
+            i = self.flapper_output
+            u = sig[i] = fl.g_inv(x[i])
+            nrm[i] = u / fl.max_hz
+        return tuple(sig), tuple(nrm)

@@ -1,0 +1,109 @@
+"""Limits for square (exactly actuated) allocations: sequential desaturation with axis priority as data.
+
+The wrench is ``w = [f, m_x, m_y, m_z]`` (force along f̂_b, moment FRD); the variables are the
+effectiveness variables ``x`` (u² for propellers, degrees for surfaces, thrust for a flapper) with box
+limits ``lo ≤ x ≤ hi``. With ``B x = w`` square and invertible, ``x = B⁻¹ w = Σ_a w_a c_a`` where
+``c_a`` is column ``a`` of ``B⁻¹`` (passed as the rows of ``B⁻¹``).
+
+Strategy (ours; in the spirit of PX4's sequential desaturation, written from its description):
+
+1. If ``B⁻¹ w`` is inside the box it is the answer (nothing saturates).
+2. Otherwise build ``x`` group by group in the order of ``priority`` (default: thrust, then roll and
+   pitch together, then yaw):
+
+   * the first group must be the force axis alone: the force is clamped to the interval of forces
+     ``F`` for which ``F c_0`` lies inside the box (a rotor cannot go below idle or above maximum);
+   * every later group ``g`` adds ``α_g Σ_{a∈g} w_a c_a`` with the largest ``α_g ∈ [0, 1]`` that keeps
+     ``x`` in the box. Scaling the axes of one group together keeps their ratio (for roll and pitch:
+     the direction of the tilt moment).
+
+Because ``B`` is square, ``x`` is unique for a wrench, so this is the exact lexicographic optimum of
+"keep the higher-priority axes, then as much of the next group as fits (in its commanded direction)".
+The achieved wrench ``B x`` is returned by the caller beside the commanded one.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+DEFAULT_AXIS_PRIORITY: tuple[tuple[int, ...], ...] = ((0,), (1, 2), (3,))
+AXIS_NAMES = ("force", "roll", "pitch", "yaw")
+
+
+def check_priority(priority: Sequence[Sequence[int]]) -> tuple[tuple[int, ...], ...]:
+    """Validate an axis priority: groups of wrench axes 0..3, each axis once, force axis alone first."""
+    groups = tuple(tuple(int(a) for a in g) for g in priority)
+    flat = sorted(a for g in groups for a in g)
+    if flat != [0, 1, 2, 3] or any(not g for g in groups):
+        raise ValueError(f"axis priority {priority!r} must list the axes 0..3 exactly once, in non-empty groups")
+    if groups[0] != (0,):
+        raise ValueError(f"axis priority {priority!r}: the first group must be the force axis (0,) alone")
+    return groups
+
+
+def force_interval(c0: Sequence[float], lo: Sequence[float], hi: Sequence[float]) -> tuple[float, float]:
+    """Forces ``F`` with ``lo ≤ F·c0 ≤ hi`` (``(+1, −1)``-style empty interval when there is none)."""
+    f_lo, f_hi = -float("inf"), float("inf")
+    for ci, a, b in zip(c0, lo, hi):
+        if ci > 0.0:
+            f_lo, f_hi = max(f_lo, a / ci), min(f_hi, b / ci)
+        elif ci < 0.0:
+            f_lo, f_hi = max(f_lo, b / ci), min(f_hi, a / ci)
+        elif a > 0.0 or b < 0.0:
+            return 1.0, -1.0
+    return f_lo, f_hi
+
+
+def max_step(x: Sequence[float], d: Sequence[float], lo: Sequence[float], hi: Sequence[float]) -> float:
+    """Largest ``α ∈ [0, 1]`` with ``lo ≤ x + α d ≤ hi`` (``x`` inside the box)."""
+    alpha = 1.0
+    for xi, di, a, b in zip(x, d, lo, hi):
+        if di > 0.0:
+            room = (b - xi) / di
+        elif di < 0.0:
+            room = (a - xi) / di
+        else:
+            continue
+        if room < alpha:
+            alpha = room if room > 0.0 else 0.0
+    return alpha
+
+
+def sequential_desaturation(binv_rows: Sequence[Sequence[float]], w: Sequence[float],
+                            lo: Sequence[float], hi: Sequence[float],
+                            priority: tuple[tuple[int, ...], ...] = DEFAULT_AXIS_PRIORITY,
+                            ) -> tuple[tuple[float, ...], bool]:
+    """``(x, limited)``: the allocation of ``w`` within ``[lo, hi]`` by the strategy above.
+
+    ``binv_rows[i]`` is row ``i`` of ``B⁻¹`` (``binv_rows[i][a]``: variable ``i`` for a unit wrench on
+    axis ``a``). ``limited`` is False when the exact solution ``B⁻¹ w`` was already inside the box.
+    """
+    w0, w1, w2, w3 = w
+    x = [r[0] * w0 + r[1] * w1 + r[2] * w2 + r[3] * w3 for r in binv_rows]
+    for xi, a, b in zip(x, lo, hi):
+        if xi < a or xi > b:
+            break
+    else:
+        return tuple(x), False
+    f_lo, f_hi = force_interval([r[0] for r in binv_rows], lo, hi)
+    if f_lo > f_hi:  # no force keeps every actuator in its box: clip (cannot happen for sane data)
+        return tuple(min(max(xi, a), b) for xi, a, b in zip(x, lo, hi)), True
+    f = min(max(w0, f_lo), f_hi)
+    xs = [r[0] * f for r in binv_rows]
+    for group in priority[1:]:
+        d = [sum(r[a] * w[a] for a in group) for r in binv_rows]
+        alpha = max_step(xs, d, lo, hi)
+        if alpha > 0.0:
+            xs = [xi + alpha * di for xi, di in zip(xs, d)]
+    # round-off can leave a variable a hair outside its box
+    return tuple(min(max(xi, a), b) for xi, a, b in zip(xs, lo, hi)), True
+
+
+def at_limit_flags(x: Sequence[float], lo: Sequence[float], hi: Sequence[float],
+                   rel_tol: float = 1e-9) -> tuple[bool, ...]:
+    """Per variable: is it sitting on one of its limits (within ``rel_tol`` of its range)?"""
+    out = []
+    for xi, a, b in zip(x, lo, hi):
+        tol = rel_tol * (b - a)
+        out.append(xi - a <= tol or b - xi <= tol)
+    return tuple(out)

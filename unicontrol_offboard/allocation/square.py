@@ -1,0 +1,112 @@
+"""Square (exactly actuated) allocation: quadrotor, agile fixed-wing, tailsitter, flapping-wing."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from ..airframe import Airframe
+from .base import Allocator, OperatingPoint
+from .desaturation import at_limit_flags, sequential_desaturation
+from .geometry import Matrix
+
+
+class SquareAllocator(Allocator):
+    """Four outputs for four wrench axes: ``x = B(op)⁻¹ w``, limits by sequential desaturation.
+
+    Fast exact inverse: each column of ``B`` is a fixed vector times a scalar of the operating point —
+    ``k_t(J_j)`` for a propeller (when ``k_q(J)/k_t(J)`` is constant, as in all Table 1 data),
+    ``c v_s²`` for a surface (Eq. 60), 1 for a flapper — so ``B(op) = B₁ diag(s(op))`` with ``B₁`` the
+    effectiveness at J = 0, v_s = 1 m/s, and ``B(op)⁻¹ = diag(1/s) B₁⁻¹``. ``B₁⁻¹`` is computed once
+    from :meth:`effectiveness`. Otherwise ``B(op)`` is inverted numerically every step. When ``B``
+    does not depend on the operating point at all (quadrotor, constant k_t, k_q) it is cached.
+    """
+
+    constant_effectiveness = False
+
+    def __init__(self, airframe: Airframe, axis_priority=None):
+        super().__init__(airframe, axis_priority)
+        if self.n != 4:
+            raise ValueError(f"{airframe.source_path}: a square allocation needs 4 outputs, has {self.n}")
+        p = airframe.propeller
+        self._separable = p is None or _proportional(p.k_q_poly, p.k_t_poly)
+        self._binv_const = self._binv1 = None
+        if self.constant_effectiveness:
+            self._b_const = self.effectiveness(self.hover_operating_point())
+            self._binv_const = self._numeric_inverse(self._b_const)
+        elif self._separable:
+            unit = OperatingPoint((0.0,) * len(airframe.rotors), (1.0,) * len(airframe.surfaces), self._gamma())
+            self._b1 = self.effectiveness(unit)
+            self._binv1 = np.linalg.inv(np.array(self._b1, dtype=float)).tolist()  # rows
+            self._kt0 = p.k_t(0.0) if p is not None else 1.0
+        self._scales_op, self._scales = None, None
+
+    @staticmethod
+    def _numeric_inverse(b: Matrix) -> tuple[tuple[float, ...], ...]:
+        return tuple(map(tuple, np.linalg.inv(np.array(b, dtype=float)).tolist()))  # rows of B⁻¹
+
+    def column_scales(self, op: OperatingPoint) -> list[float]:
+        """``s(op)`` of ``B(op) = B₁ diag(s)`` (separable case)."""
+        if op is self._scales_op:
+            return self._scales
+        s = [1.0] * self.n
+        p = self.airframe.propeller
+        for k, i in enumerate(self.rotor_outputs):
+            s[i] = p.k_t(op.j[k]) / self._kt0
+        for k, i in enumerate(self.surface_outputs):
+            v = op.v_s[k]
+            s[i] = v * v
+        self._scales_op, self._scales = op, s
+        return s
+
+    def inverse_rows(self, op: OperatingPoint) -> tuple[tuple[float, ...], ...]:
+        """Rows of ``B(op)⁻¹`` (``[i][a]``: variable ``i`` for a unit wrench on axis ``a``)."""
+        if self._binv_const is not None:
+            return self._binv_const
+        if self._binv1 is not None:
+            return tuple([(r[0] / s, r[1] / s, r[2] / s, r[3] / s)
+                          for r, s in zip(self._binv1, self.column_scales(op))])
+        return self._numeric_inverse(self.effectiveness(op))
+
+    def _effectiveness_now(self, op: OperatingPoint) -> Matrix:
+        return self._b_const if self._binv_const is not None else self.effectiveness(op)
+
+    def _achieved(self, op: OperatingPoint, x) -> list[float]:
+        """``B(op) x``; in the separable case as ``B₁ (s ∘ x)`` — the same matrix, factorised."""
+        if self._binv_const is not None:
+            b = self._b_const
+            x0, x1, x2, x3 = x
+        elif self._binv1 is not None:
+            b, s = self._b1, self.column_scales(op)
+            x0, x1, x2, x3 = x[0] * s[0], x[1] * s[1], x[2] * s[2], x[3] * s[3]
+        else:
+            b = self.effectiveness(op)
+            x0, x1, x2, x3 = x
+        return [r[0] * x0 + r[1] * x1 + r[2] * x2 + r[3] * x3 for r in b]
+
+    def _solve(self, f_c, m, op):
+        return self.solve_wrench((f_c, m[0], m[1], m[2]), op)
+
+    def solve_wrench(self, w, op: OperatingPoint):
+        """``(x, flags, None)`` for wrench ``w`` at ``op``: exact inverse, else sequential desaturation."""
+        lo, hi = self.lo, self.hi
+        if self._binv_const is None and self._binv1 is not None:
+            w0, w1, w2, w3 = w
+            x = [(r[0] * w0 + r[1] * w1 + r[2] * w2 + r[3] * w3) / si
+                 for r, si in zip(self._binv1, self.column_scales(op))]
+            for xi, a, b in zip(x, lo, hi):
+                if xi < a or xi > b:
+                    break
+            else:
+                return tuple(x), self._no_flags, None
+        x, limited = sequential_desaturation(self.inverse_rows(op), w, lo, hi, self.axis_priority)
+        return x, (at_limit_flags(x, lo, hi) if limited else self._no_flags), None
+
+
+def _proportional(a: Sequence[float], b: Sequence[float]) -> bool:
+    """Is polynomial ``a`` a constant multiple of ``b`` (``b(0) > 0``)?"""
+    n = max(len(a), len(b))
+    a, b = list(a) + [0.0] * (n - len(a)), list(b) + [0.0] * (n - len(b))
+    kappa = a[0] / b[0]
+    return all(abs(x - kappa * y) <= 1e-12 * (abs(x) + abs(kappa * y)) + 1e-300 for x, y in zip(a, b))
