@@ -41,6 +41,9 @@ class SquareAllocator(Allocator):
             self._binv1 = np.linalg.inv(np.array(self._b1, dtype=float)).tolist()  # rows
             self._kt0 = p.k_t(0.0) if p is not None else 1.0
         self._scales_op, self._scales = None, None
+        tol = [1e-9 * (b - a) for a, b in zip(self.lo, self.hi)]  # as desaturation.at_limit_flags
+        self._lo_in = tuple(a + t for a, t in zip(self.lo, tol))
+        self._hi_in = tuple(b - t for b, t in zip(self.hi, tol))
 
     @staticmethod
     def _numeric_inverse(b: Matrix) -> tuple[tuple[float, ...], ...]:
@@ -89,19 +92,25 @@ class SquareAllocator(Allocator):
         return self.solve_wrench((f_c, m[0], m[1], m[2]), op)
 
     def solve_wrench(self, w, op: OperatingPoint):
-        """``(x, flags, None)`` for wrench ``w`` at ``op``: exact inverse, else sequential desaturation."""
-        lo, hi = self.lo, self.hi
-        if self._binv_const is None and self._binv1 is not None:
-            w0, w1, w2, w3 = w
+        """``(x, flags, None)`` for wrench ``w`` at ``op``: exact inverse, else sequential desaturation.
+        ``flags[i]``: output ``i`` sits on a limit (within 1e-9 of its range)."""
+        w0, w1, w2, w3 = w
+        if self._binv_const is not None:
+            x = [r[0] * w0 + r[1] * w1 + r[2] * w2 + r[3] * w3 for r in self._binv_const]
+        elif self._binv1 is not None:
             x = [(r[0] * w0 + r[1] * w1 + r[2] * w2 + r[3] * w3) / si
                  for r, si in zip(self._binv1, self.column_scales(op))]
-            for xi, a, b in zip(x, lo, hi):
-                if xi < a or xi > b:
+        else:
+            x = None
+        if x is not None:
+            for xi, a, b in zip(x, self._lo_in, self._hi_in):
+                if not a < xi < b:
                     break
             else:
                 return tuple(x), self._no_flags, None
-        x, limited = sequential_desaturation(self.inverse_rows(op), w, lo, hi, self.axis_priority)
-        return x, (at_limit_flags(x, lo, hi) if limited else self._no_flags), None
+        lo, hi = self.lo, self.hi
+        x, _ = sequential_desaturation(self.inverse_rows(op), w, lo, hi, self.axis_priority)
+        return x, at_limit_flags(x, lo, hi), None
 
 
 def _proportional(a: Sequence[float], b: Sequence[float]) -> bool:
