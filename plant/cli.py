@@ -1,0 +1,227 @@
+"""``unicontrol-plant`` (also ``python -m plant``): the JSBSim plant as PX4's simulator or as a
+software Pixhawk.
+
+    unicontrol-plant --airframe NAME [--mode pixhawk|hil] [--mavlink URL] [--gcs URL] [--hil URL]
+                     [--lockstep|--realtime] [--wind SPEC] [--seed N] [--set NAME=VALUE ...]
+                     [--initial ground|air:ALT_M:SPEED_M_S]
+
+``--mode pixhawk`` (default): a MAVLink 2 vehicle like PX4 SITL, sending to ``--mavlink`` (default
+``udpout:127.0.0.1:14540``, MAVSDK's ``udpin://0.0.0.0:14540``) and ``--gcs`` (default
+``udpout:127.0.0.1:14550``; ``none`` disables it); ``serial:DEVICE:BAUD`` for a serial link.
+``--mode hil``: the simulator for a real PX4, ``--hil tcp:HOST:4560`` (TCP server, PX4 connects;
+lockstep when PX4 asks for it) or ``--hil serial:DEVICE:BAUD`` (HITL, real time).
+
+``--set NAME=VALUE`` sets a software-Pixhawk parameter when NAME is one (e.g. ``COM_OF_LOSS_T``,
+``EST_POS_NE_SD``; see plant/pixhawk_params.py), otherwise a plant parameter (model mismatch).
+
+Starting it from another process on free ports: the parent binds its own UDP port (port 0) and
+passes ``--mavlink udpout:127.0.0.1:PORT``; the plant sends from a free port of its own and answers
+whoever writes to it. ``udpin:127.0.0.1:0`` and ``tcp:127.0.0.1:0`` bind free ports here. When the
+links are open the plant prints one line on stdout::
+
+    READY mode=pixhawk mavlink=udpout:127.0.0.1:14540 mavlink_local_port=43122 gcs=... gcs_local_port=...
+
+(HIL mode: ``READY mode=hil hil=tcp:127.0.0.1:4560 hil_port=4560``) and, with ``--ready-file PATH``,
+writes the same fields as JSON to PATH (atomically). SIGINT/SIGTERM stop it cleanly; the last stdout
+line is ``STATS {json}`` (counters, including bad input). A one-line status goes to stderr every
+second (``--quiet`` silences it).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import signal
+import sys
+import time
+
+from .pixhawk_params import PARAMS
+from .transport import TransportError
+
+PARAM_NAMES = {p.name for p in PARAMS}
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="unicontrol-plant", description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--airframe", required=True, help="airframe name (airframes/NAME.toml)")
+    p.add_argument("--mode", choices=("pixhawk", "hil"), default="pixhawk")
+    p.add_argument("--mavlink", default="udpout:127.0.0.1:14540", help="offboard link URL (pixhawk mode)")
+    p.add_argument("--gcs", default="udpout:127.0.0.1:14550", help="ground-station link URL or 'none'")
+    p.add_argument("--hil", default="tcp:127.0.0.1:4560", help="HIL link URL (hil mode)")
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--lockstep", dest="lockstep", action="store_true", default=True,
+                   help="advance one control period per actuator message (default)")
+    g.add_argument("--realtime", dest="lockstep", action="store_false", help="pace to the wall clock")
+    p.add_argument("--frozen-start", action="store_true",
+                   help="lockstep: hold the world until the first actuator message (bit-reproducible runs)")
+    p.add_argument("--wind", default="none", help="wind spec passed to the plant")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE")
+    p.add_argument("--initial", default="ground", help="ground | air:ALT_M:SPEED_M_S")
+    p.add_argument("--physics-hz", type=float, default=1000.0)
+    p.add_argument("--no-noise", action="store_true", help="sensors without noise")
+    p.add_argument("--home", default="45.5048,-73.5772,30.0", help="LAT,LON,ALT_M of home")
+    p.add_argument("--hil-dt-ms", type=float, default=4.0, help="hil mode: simulation ms per HIL_SENSOR")
+    p.add_argument("--hil-channels", default="", help="hil mode: comma list of output functions per channel")
+    p.add_argument("--sysid", type=int, default=1)
+    p.add_argument("--duration", type=float, default=None, help="stop after this much simulation time [s]")
+    p.add_argument("--ready-file", default=None)
+    p.add_argument("--quiet", action="store_true")
+    return p
+
+
+def _value(text: str):
+    try:
+        return int(text)
+    except ValueError:
+        try:
+            return float(text)
+        except ValueError:
+            return text
+
+
+def _split_sets(items):
+    params, plant_sets = {}, {}
+    for item in items:
+        name, sep, value = item.partition("=")
+        if not sep or not name:
+            raise SystemExit(f"unicontrol-plant: --set {item!r}: expected NAME=VALUE")
+        (params if name in PARAM_NAMES else plant_sets)[name] = _value(value)
+    return params, plant_sets
+
+
+class _Stop:
+    def __init__(self):
+        self.flag = False
+
+    def __call__(self) -> bool:
+        return self.flag
+
+    def set(self, *_):
+        self.flag = True
+
+
+def _announce(fields: dict, ready_file: str | None) -> None:
+    print("READY " + " ".join(f"{k}={v}" for k, v in fields.items()), flush=True)
+    if ready_file:
+        tmp = ready_file + ".tmp"
+        with open(tmp, "w") as f:
+            json.dump(fields, f)
+        os.replace(tmp, ready_file)
+
+
+def main(argv=None) -> int:
+    args = _parser().parse_args(argv)
+    params, plant_sets = _split_sets(args.sets)
+    try:
+        lat, lon, alt = (float(x) for x in args.home.split(","))
+    except ValueError:
+        print(f"unicontrol-plant: --home {args.home!r}: expected LAT,LON,ALT", file=sys.stderr)
+        return 2
+    log = (lambda *a, **k: None) if args.quiet else (lambda text: print(text, file=sys.stderr, flush=True))
+    try:
+        from .physics import Plant, PlantConfig
+        cfg = PlantConfig(airframe=args.airframe, physics_hz=args.physics_hz, seed=args.seed, sets=plant_sets,
+                          wind=args.wind, initial=args.initial, home_lat_deg=lat, home_lon_deg=lon,
+                          home_alt_m=alt, sensor_noise=not args.no_noise)
+        plant = Plant(cfg)
+    except (ValueError, KeyError, OSError) as e:
+        print(f"unicontrol-plant: {e}", file=sys.stderr)
+        return 2
+    stop = _Stop()
+    signal.signal(signal.SIGINT, stop.set)
+    signal.signal(signal.SIGTERM, stop.set)
+    try:
+        if args.mode == "hil":
+            return _run_hil(args, plant, stop, log)
+        return _run_pixhawk(args, plant, cfg, params, stop, log)
+    except TransportError as e:
+        print(f"unicontrol-plant: {e}", file=sys.stderr)
+        return 2
+    except ValueError as e:  # bad parameter values, channel maps, airframe files
+        print(f"unicontrol-plant: {e}", file=sys.stderr)
+        return 2
+
+
+def _status_writer(quiet: bool):
+    tty = sys.stderr.isatty()
+
+    def write(text: str) -> None:
+        if quiet:
+            return
+        sys.stderr.write(("\r\x1b[K" + text) if tty else (text + "\n"))
+        sys.stderr.flush()
+    return write
+
+
+def _run_pixhawk(args, plant, cfg, params, stop, log) -> int:
+    from .pixhawk_runner import build_software_pixhawk
+    gcs = None if args.gcs.lower() == "none" else args.gcs
+    loop = build_software_pixhawk(plant, cfg, mavlink_url=args.mavlink, gcs_url=gcs, lockstep=args.lockstep,
+                                  params=params, frozen_start=args.frozen_start, system_id=args.sysid, log=log)
+    fields = {"mode": "pixhawk", "airframe": args.airframe}
+    for name, link in loop.px.links.items():
+        fields[name if name == "gcs" else "mavlink"] = link.transport.url
+        fields[("gcs" if name == "gcs" else "mavlink") + "_local_port"] = getattr(link.transport, "local_port", "")
+    _announce(fields, args.ready_file)
+    write = _status_writer(args.quiet)
+    wall0 = time.monotonic()
+
+    def status(lp) -> None:
+        px, t = lp.px, lp.plant.time_us / 1e6
+        tr = lp.plant.truth
+        bad = sum(l.stats.bad_frames + l.stats.unknown_id for l in lp.links)
+        write(f"t={t:8.2f}s x{t / max(1e-9, time.monotonic() - wall0):5.2f} {lp.mode:8s} {px.mode_name():8s} "
+              f"{'ARMED' if px.armed else 'disarmed'} alt={tr.alt_msl_m - cfg.home_alt_m:7.2f}m "
+              f"sp={px.stats.setpoints} bad={bad} fs={px.stats.failsafes}")
+    try:
+        loop.run(stop, max_sim_s=args.duration, status=status)
+    finally:
+        stats = loop.px.stats.as_dict()
+        stats.update(sim_time_s=loop.plant.time_us / 1e6, lockstep_periods=loop.lockstep_periods,
+                     lockstep_fallbacks=loop.fallbacks, hil_lockstep_timeouts=loop.bridge.stats.lockstep_timeouts)
+        if not args.quiet and sys.stderr.isatty():
+            sys.stderr.write("\n")
+        print("STATS " + json.dumps(stats), flush=True)
+        for link in loop.links:
+            link.close()
+    return 0
+
+
+def _run_hil(args, plant, stop, log) -> int:
+    from .hil import HilBridge, run_hil
+    from .link import MavlinkLink
+    from .transport import open_transport
+    transport = open_transport(args.hil)
+    steps = max(1, int(round(args.hil_dt_ms * args.physics_hz / 1000.0)))
+    channels = [c.strip() for c in args.hil_channels.split(",")] if args.hil_channels else None
+    bridge = HilBridge(plant, MavlinkLink(transport, args.sysid, 51), steps_per_exchange=steps, channels=channels,
+                       allow_lockstep=args.hil.startswith("tcp:") and args.lockstep, log=log)
+    _announce({"mode": "hil", "airframe": args.airframe, "hil": transport.url,
+               "hil_port": getattr(transport, "local_port", "")}, args.ready_file)
+    write = _status_writer(args.quiet)
+
+    def status(b) -> None:
+        s = b.stats
+        write(f"t={b.plant.time_us / 1e6:8.2f}s {'LOCKSTEP' if b.lockstep else 'REALTIME'} "
+              f"{'connected' if transport.connected else 'waiting for PX4'} {'ARMED' if b.armed else 'disarmed'} "
+              f"sensor={s.sensor_msgs} act={s.actuator_msgs} timeouts={s.lockstep_timeouts} "
+              f"bad={b.link.stats.bad_frames}")
+    end_us = None if args.duration is None else plant.time_us + int(args.duration * 1e6)
+    try:
+        run_hil(bridge, lambda: stop() or (end_us is not None and plant.time_us >= end_us),
+                steps / args.physics_hz, status=status)
+    finally:
+        s = bridge.stats
+        link_stats = bridge.link.stats
+        print("STATS " + json.dumps({**s.__dict__, "bad_crc": link_stats.bad_crc, "truncated": link_stats.truncated,
+                                     "unknown_id": link_stats.unknown_id, "sim_time_s": plant.time_us / 1e6}),
+              flush=True)
+        transport.close()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,206 @@
+"""The software Pixhawk's own small flight controllers, for the modes it flies itself: Hold (AUTO.LOITER)
+and Land (AUTO.LAND) — the offboard-loss failsafe actions — and the land detector.
+
+Not the paper's controller and not PX4's: a plain cascaded controller good enough to stop and put
+the vehicle down, working from the *estimate* (as PX4's would) and the airframe geometry in
+``airframes/<name>.toml`` (read here directly: the plant never imports ``unicontrol_offboard``).
+
+Multicopter: position (Hold) or horizontal position + descent at MPC_LAND_SPEED (Land) →
+velocity → acceleration (+ vertical integral) → thrust vector with a 25° tilt limit → attitude
+(P on the quaternion error) → rates (P) → torques ``J α`` → rotor thrusts by inverting the rotor
+geometry (thrust and reaction torque per rotor, ``k_q/k_t``) → motor output, with the airframe's
+``linear_in_speed`` normalisation ``u = (rpm - idle) / (max - idle)``.
+
+Fixed wing: wings level (roll P-D on aileron), pitch P-D on elevator, yaw damper on rudder. Hold:
+pitch holds the altitude of entry, throttle the airspeed of entry (at least 8 m/s); Land: throttle
+idle and a shallow glide (pitch -4°). Surface signs come from the surfaces' moment arms.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+from .estimator import euler_from_q, quat_mul
+
+AIRFRAMES_DIR = Path(__file__).resolve().parent.parent / "airframes"
+G = 9.80665
+
+
+def load_airframe_toml(name: str) -> dict:
+    path = AIRFRAMES_DIR / f"{name}.toml"
+    try:
+        with open(path, "rb") as f:
+            return tomllib.load(f)
+    except FileNotFoundError:
+        raise ValueError(f"{path}: no airframe file for {name!r}") from None
+
+
+def _v(table: dict, key: str):
+    item = table[key]
+    return item["value"] if isinstance(item, dict) else item
+
+
+def _q_from_axes(x, y, z):
+    """Quaternion of the rotation whose matrix has columns x, y, z (body axes in NED)."""
+    m00, m11, m22 = x[0], y[1], z[2]
+    tr = m00 + m11 + m22
+    if tr > 0:
+        s = math.sqrt(tr + 1.0) * 2
+        return ((0.25 * s), (y[2] - z[1]) / s, (z[0] - x[2]) / s, (x[1] - y[0]) / s)
+    if m00 > m11 and m00 > m22:
+        s = math.sqrt(1.0 + m00 - m11 - m22) * 2
+        return ((y[2] - z[1]) / s, 0.25 * s, (y[0] + x[1]) / s, (z[0] + x[2]) / s)
+    if m11 > m22:
+        s = math.sqrt(1.0 + m11 - m00 - m22) * 2
+        return ((z[0] - x[2]) / s, (y[0] + x[1]) / s, 0.25 * s, (z[1] + y[2]) / s)
+    s = math.sqrt(1.0 + m22 - m00 - m11) * 2
+    return ((x[1] - y[0]) / s, (z[0] + x[2]) / s, (z[1] + y[2]) / s, 0.25 * s)
+
+
+def _clip(x, lo, hi):
+    return lo if x < lo else hi if x > hi else x
+
+
+class MulticopterNav:
+    TILT_MAX = math.radians(25.0)
+
+    def __init__(self, af: dict, output_names):
+        body, prop = af["body"], af["propeller"]
+        self.mass = float(_v(body, "mass"))
+        inertia = _v(body, "inertia")
+        self.J = (inertia[0][0], inertia[1][1], inertia[2][2])
+        k_t, k_q = float(_v(prop, "k_t")[0]), float(_v(prop, "k_q")[0])
+        rotors = af["rotor"]
+        self.k_t, self.idle = k_t, float(_v(prop, "idle_speed"))
+        t_max = float(_v(body, "thrust_to_weight")) * self.mass * G / len(rotors)
+        self.max_rpm = math.sqrt(t_max / k_t)
+        cols, self.out_index = [], []
+        for r in rotors:
+            x, y, _ = _v(r, "position")
+            cols.append((-y, x, -r["spin"] * k_q / k_t, 1.0))  # τx, τy, τz, total thrust per unit T_i
+            self.out_index.append(list(output_names).index(r["px4_function"]))
+        self.B_inv = np.linalg.pinv(np.array(cols).T)
+        self.n_out = len(output_names)
+        self.hold = (0.0, 0.0, 0.0)
+        self.yaw_sp = 0.0
+        self.integ = 0.0
+
+    def reset(self, est) -> None:
+        self.hold = est.pos_ned_m
+        self.yaw_sp = euler_from_q(est.q_nb)[2]
+        self.integ = 0.0
+
+    def update(self, est, dt: float, land: bool, land_speed: float) -> list[float]:
+        p, v, q, w = est.pos_ned_m, est.vel_ned_m_s, est.q_nb, est.omega_b_rad_s
+        vn = _clip(0.8 * (self.hold[0] - p[0]), -2.0, 2.0)
+        ve = _clip(0.8 * (self.hold[1] - p[1]), -2.0, 2.0)
+        vd = land_speed if land else _clip(1.0 * (self.hold[2] - p[2]), -1.0, 1.0)
+        an, ae = _clip(2.0 * (vn - v[0]), -3.0, 3.0), _clip(2.0 * (ve - v[1]), -3.0, 3.0)
+        ev = vd - v[2]
+        self.integ = _clip(self.integ + 2.0 * ev * dt, -4.0, 4.0)
+        ad = _clip(3.0 * ev + self.integ, -4.0, 4.0)
+        f = [an, ae, ad - G]  # desired specific force, NED
+        h_max = math.tan(self.TILT_MAX) * -f[2]
+        h = math.hypot(f[0], f[1])
+        if h > h_max > 0:
+            f[0], f[1] = f[0] * h_max / h, f[1] * h_max / h
+        fn = math.sqrt(f[0] ** 2 + f[1] ** 2 + f[2] ** 2)
+        z = (-f[0] / fn, -f[1] / fn, -f[2] / fn)
+        xc = (math.cos(self.yaw_sp), math.sin(self.yaw_sp), 0.0)
+        y = (z[1] * xc[2] - z[2] * xc[1], z[2] * xc[0] - z[0] * xc[2], z[0] * xc[1] - z[1] * xc[0])
+        yn = math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2)
+        y = (y[0] / yn, y[1] / yn, y[2] / yn)
+        x = (y[1] * z[2] - y[2] * z[1], y[2] * z[0] - y[0] * z[2], y[0] * z[1] - y[1] * z[0])
+        q_des = _q_from_axes(x, y, z)
+        qe = quat_mul((q[0], -q[1], -q[2], -q[3]), q_des)
+        s = 2.0 if qe[0] >= 0 else -2.0
+        k_att, k_rate = (6.0, 6.0, 2.5), (18.0, 18.0, 6.0)
+        rate_sp = [_clip(k_att[i] * s * qe[i + 1], -3.0, 3.0) for i in range(3)]
+        tau = [self.J[i] * k_rate[i] * (rate_sp[i] - w[i]) for i in range(3)]
+        thrust = self.mass * fn
+        t_i = self.B_inv @ np.array([tau[0], tau[1], tau[2], thrust])
+        out = [0.0] * self.n_out
+        span = self.max_rpm - self.idle
+        for k, t in enumerate(t_i):
+            rpm = math.sqrt(max(float(t), 0.0) / self.k_t)
+            out[self.out_index[k]] = _clip((rpm - self.idle) / span, 0.0, 1.0)
+        return out
+
+
+class FixedWingNav:
+    def __init__(self, af: dict, output_names):
+        names = list(output_names)
+        self.n_out = len(names)
+        self.motor = [names.index(r["px4_function"]) for r in af.get("rotor", [])]
+        self.surf = {}
+        for s in af.get("surface", []):
+            arm = [0.0, 0.0, 0.0]
+            for f in s["force"]:
+                r, d = _v(f, "position"), _v(f, "direction")
+                arm[0] += r[1] * d[2] - r[2] * d[1]
+                arm[1] += r[2] * d[0] - r[0] * d[2]
+                arm[2] += r[0] * d[1] - r[1] * d[0]
+            axis = max(range(3), key=lambda i: abs(arm[i]))
+            self.surf[axis] = (names.index(s["px4_function"]), 1.0 if arm[axis] > 0 else -1.0)
+        self.alt_sp, self.speed_sp = 0.0, 9.0
+
+    def reset(self, est) -> None:
+        self.alt_sp = est.alt_msl_m
+        v = est.vel_ned_m_s
+        self.speed_sp = max(8.0, math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2))
+
+    def update(self, est, dt: float, land: bool, land_speed: float) -> list[float]:
+        roll, pitch, _ = euler_from_q(est.q_nb)
+        p, q, r = est.omega_b_rad_s
+        v = est.vel_ned_m_s
+        speed = max(est.airspeed_m_s, math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2), 1.0)
+        if land:
+            throttle, pitch_sp = 0.0, math.radians(-4.0)
+        else:
+            pitch_sp = _clip(0.08 * (est.alt_msl_m - self.alt_sp) * -1.0 + 0.05 * v[2] * -1.0 + 0.05,
+                             math.radians(-15), math.radians(20))
+            throttle = _clip(0.45 + 0.1 * (self.speed_sp - speed), 0.15, 1.0)
+        scale = _clip((9.0 / speed) ** 2, 0.2, 4.0)
+        moment = {0: 1.2 * (0.0 - roll) - 0.15 * p, 1: 1.0 * (pitch_sp - pitch) - 0.15 * q, 2: -0.3 * r}
+        out = [0.0] * self.n_out
+        for i in self.motor:
+            out[i] = throttle
+        for axis, (idx, sign) in self.surf.items():
+            out[idx] = _clip(sign * moment[axis] * scale, -1.0, 1.0)
+        return out
+
+
+def make_nav(airframe: str, kind: str, output_names):
+    af = load_airframe_toml(airframe)
+    if kind == "quadrotor" or (not af.get("surface") and len(af.get("rotor", [])) >= 3):
+        return MulticopterNav(af, output_names)
+    return FixedWingNav(af, output_names)
+
+
+class LandDetector:
+    """Landed when slow, near-level vertical speed and (multicopter) low thrust, held for 0.5 s."""
+
+    def __init__(self, multicopter: bool, landed: bool = True):
+        self.mc = multicopter
+        self.landed = landed
+        self._since_us = None
+
+    def update(self, now_us: int, est, armed: bool, thrust: float) -> bool:
+        v = est.vel_ned_m_s
+        vh = math.hypot(v[0], v[1])
+        if self.mc:
+            cond = abs(v[2]) < 0.5 and vh < 1.0 and (not armed or thrust < 0.2)
+        else:
+            cond = abs(v[2]) < 0.5 and vh < 2.0
+        if not cond:
+            self.landed, self._since_us = False, None
+        elif not self.landed:
+            if self._since_us is None:
+                self._since_us = now_us
+            elif now_us - self._since_us >= 500_000:
+                self.landed = True
+        return self.landed

@@ -1,0 +1,127 @@
+"""Parameters of the software Pixhawk and the MAVLink parameter protocol for them.
+
+Names follow PX4 where PX4 has the parameter (same meaning, same default unless noted); the
+estimator knobs (``EST_*``, see :mod:`plant.estimator`) and the simulation switches (``SIM_*``) are
+ours. INT32 values travel **bytewise** in PARAM_VALUE/PARAM_SET's float field, as PX4 does
+(AUTOPILOT_VERSION announces MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE).
+"""
+
+from __future__ import annotations
+
+import math
+import struct
+from dataclasses import dataclass
+
+from pymavlink.dialects.v20 import common as mavlink
+
+INT32 = mavlink.MAV_PARAM_TYPE_INT32
+REAL32 = mavlink.MAV_PARAM_TYPE_REAL32
+
+# COM_OBL_RC_ACT values (PX4 v1.13+ meaning). We fly 4, 5, 6, 7; 0-3 need an onboard position
+# controller or RC we do not have, so they fall back to Land, as PX4 does when a mode is unavailable.
+OBL_POSITION, OBL_ALTITUDE, OBL_MANUAL, OBL_RETURN, OBL_LAND, OBL_HOLD, OBL_TERMINATE, OBL_DISARM = range(8)
+
+
+@dataclass(frozen=True)
+class ParamDef:
+    name: str
+    ptype: int
+    default: float
+    lo: float
+    hi: float
+    doc: str
+
+
+PARAMS: tuple[ParamDef, ...] = (
+    ParamDef("COM_OF_LOSS_T", REAL32, 1.0, 0.05, 60.0, "Offboard loss timeout [s] (PX4 default 1.0)"),
+    ParamDef("COM_OBL_RC_ACT", INT32, OBL_LAND, 0, 7,
+             "Offboard loss action: 4 Land (default here), 5 Hold, 6 Terminate, 7 Disarm; 0-3 -> Land"),
+    ParamDef("COM_DISARM_LAND", REAL32, 2.0, -1.0, 20.0, "Disarm this long after landing [s], -1 never"),
+    ParamDef("MPC_LAND_SPEED", REAL32, 0.7, 0.2, 3.0, "Land-mode descent rate [m/s] (PX4 default 0.7)"),
+    ParamDef("MAV_SYS_ID", INT32, 1, 1, 250, "MAVLink system id (read at start)"),
+    ParamDef("MAV_TYPE", INT32, 2, 0, 50, "MAV_TYPE from the airframe (read only)"),
+    ParamDef("MAV_FWDEXTSP", INT32, 1, 0, 1, "Accept SET_ACTUATOR_CONTROL_TARGET in OFFBOARD (PX4 <= 1.13)"),
+    ParamDef("MAV_ODOM_VFRAME", INT32, 0, 0, 1,
+             "ODOMETRY velocity frame: 0 child_frame_id BODY_FRD (body velocity), 1 LOCAL_NED"),
+    ParamDef("SIM_LOCKSTEP_DT", REAL32, 5.0, 1.0, 100.0,
+             "Lockstep: simulation ms per actuator message when its time_usec gives no period"),
+    ParamDef("SIM_SENS_NOISE", INT32, 1, 0, 1, "Sensor noise on (set at start, read only)"),
+    ParamDef("EST_ERR_EN", INT32, 1, 0, 1, "Estimate errors on (0: truth delayed by EST_DELAY only)"),
+    ParamDef("EST_DELAY", REAL32, 5.0, 0.0, 200.0, "Estimate latency [ms]"),
+    ParamDef("EST_POS_NE_SD", REAL32, 0.5, 0.0, 20.0, "Horizontal position error sigma [m]"),
+    ParamDef("EST_POS_D_SD", REAL32, 0.3, 0.0, 20.0, "Vertical position error sigma [m]"),
+    ParamDef("EST_POS_TAU", REAL32, 30.0, 0.01, 3600.0, "Position error correlation time [s]"),
+    ParamDef("EST_VEL_SD", REAL32, 0.1, 0.0, 5.0, "Velocity error sigma [m/s]"),
+    ParamDef("EST_VEL_TAU", REAL32, 1.0, 0.01, 3600.0, "Velocity error correlation time [s]"),
+    ParamDef("EST_TILT_SD", REAL32, 0.5, 0.0, 30.0, "Roll/pitch error sigma [deg]"),
+    ParamDef("EST_YAW_SD", REAL32, 2.0, 0.0, 90.0, "Yaw error sigma [deg]"),
+    ParamDef("EST_ATT_TAU", REAL32, 10.0, 0.01, 3600.0, "Roll/pitch error correlation time [s]"),
+    ParamDef("EST_YAW_TAU", REAL32, 30.0, 0.01, 3600.0, "Yaw error correlation time [s]"),
+    ParamDef("EST_RATE_SD", REAL32, 0.002, 0.0, 1.0, "Body-rate white error sigma [rad/s]"),
+)
+
+READ_ONLY = frozenset({"MAV_TYPE", "SIM_SENS_NOISE", "MAV_SYS_ID"})
+
+
+def encode_value(value: float, ptype: int) -> float:
+    """Value as it travels in the float field (bytewise for INT32, as PX4)."""
+    if ptype == INT32:
+        return struct.unpack("<f", struct.pack("<i", int(value)))[0]
+    return float(value)
+
+
+def decode_value(raw: float, ptype: int) -> float:
+    if ptype == INT32:
+        return float(struct.unpack("<i", struct.pack("<f", raw))[0])
+    return float(raw)
+
+
+class ParamError(ValueError):
+    pass
+
+
+class ParamStore:
+    """Named values with types and ranges; ``on_change(name, value)`` runs after a successful set."""
+
+    def __init__(self, overrides: dict[str, float] | None = None, on_change=None):
+        self.defs = {p.name: p for p in PARAMS}
+        self.order = [p.name for p in PARAMS]
+        self.values = {p.name: float(p.default) for p in PARAMS}
+        self.on_change = on_change
+        for k, v in (overrides or {}).items():
+            self.set(k, v, force=True)
+
+    def __contains__(self, name: str) -> bool:
+        return name in self.defs
+
+    def __getitem__(self, name: str) -> float:
+        return self.values[name]
+
+    def get_int(self, name: str) -> int:
+        return int(self.values[name])
+
+    def set(self, name: str, value: float, force: bool = False) -> float:
+        """Set and return the stored value; raises :class:`ParamError` naming the parameter."""
+        d = self.defs.get(name)
+        if d is None:
+            raise ParamError(f"unknown parameter {name!r}")
+        if name in READ_ONLY and not force:
+            raise ParamError(f"{name} is read only")
+        value = float(value)
+        if not math.isfinite(value):
+            raise ParamError(f"{name}: {value} is not finite")
+        if d.ptype == INT32:
+            if value != int(value):
+                raise ParamError(f"{name}: {value} is not an integer")
+        if not d.lo <= value <= d.hi:
+            raise ParamError(f"{name}: {value:g} outside {d.lo:g}..{d.hi:g}")
+        self.values[name] = value
+        if self.on_change is not None:
+            self.on_change(name, value)
+        return value
+
+    def value_message(self, name: str) -> "mavlink.MAVLink_param_value_message":
+        d = self.defs[name]
+        return mavlink.MAVLink_param_value_message(
+            name.encode(), encode_value(self.values[name], d.ptype), d.ptype, len(self.order),
+            self.order.index(name))

@@ -1,0 +1,197 @@
+"""The software-Pixhawk simulation loop: plant ⇄ HIL bridge ⇄ software Pixhawk ⇄ offboard/GCS links.
+
+One thread, one ``select`` loop, no locks. The physics advances one step per HIL exchange (1 ms at
+1 kHz); the Pixhawk answers each exchange in-process; streams go out on simulation time.
+
+Pacing (issue 3 §4):
+
+- **real time** (``--realtime``, and in lockstep mode until the first actuator message): physics
+  paced to the wall clock, streams due on simulation time after every step.
+- **lockstep** (``--lockstep``, the default): every SET_ACTUATOR_CONTROL_TARGET addressed to us
+  advances the simulation one control period, then the state streams go out — so a controller that
+  answers each state gets a fresh state every period and the run does not depend on the machine's
+  speed. The period: the difference of consecutive ``time_usec`` stamps of the actuator messages when
+  the sender stamps them (1..100 ms), else the parameter SIM_LOCKSTEP_DT (5 ms = 200 Hz). Messages
+  are taken one at a time at period boundaries, so what a message does happens at a defined
+  simulation time. If the next actuator message is later than ``lockstep_wait_s`` (0.5 s of wall
+  time) the loop logs it and falls back to real time — a dead offboard process still meets the
+  offboard-loss failsafe — and re-enters lockstep with the next actuator message.
+- ``frozen_start``: in lockstep mode, hold the world at its first step until the first actuator
+  message (streams still go out, paced on the wall clock), so two runs that receive the same message
+  sequence are identical to the bit (the real-time prelude otherwise depends on the wall clock).
+"""
+
+from __future__ import annotations
+
+import select
+import time
+
+from .link import InProcessLink
+
+
+class PixhawkLoop:
+    def __init__(self, plant, bridge, pixhawk, links, *, lockstep: bool = True, realtime_factor: float = 1.0,
+                 lockstep_wait_s: float = 0.5, frozen_start: bool = False, log=print):
+        self.plant, self.bridge, self.px, self.links = plant, bridge, pixhawk, list(links)
+        self.lockstep_enabled = lockstep
+        self.factor = realtime_factor
+        self.wait_s = lockstep_wait_s
+        self.frozen_start = frozen_start and lockstep
+        self.log = log
+        self.engaged = False
+        self.budget = 0
+        self.step_us = 0
+        self.period_us = 0
+        self.fallbacks = 0
+        self.lockstep_periods = 0
+        self._last_stamp_us = None
+        self._ever_engaged = False
+        self._rt_wall0 = self._rt_sim0 = 0.0
+        self._fds = [l.fileno() for l in self.links if l.fileno() is not None]
+        self.step()  # one exchange: the pixhawk has sensors and an estimate from the start
+        self._rebase()
+
+    # ------------------------------------------------------------ stepping
+    def step(self) -> None:
+        t0 = self.plant.time_us
+        self.bridge.exchange()
+        if not self.step_us:
+            self.step_us = max(1, self.plant.time_us - t0)
+
+    def _rebase(self) -> None:
+        self._rt_wall0, self._rt_sim0 = time.monotonic(), self.plant.time_us
+
+    @property
+    def mode(self) -> str:
+        if self.engaged:
+            return "LOCKSTEP"
+        return "FROZEN" if self.frozen_start and not self._ever_engaged else "REALTIME"
+
+    # ------------------------------------------------------------- inbound
+    def _pump(self) -> bool:
+        """Handle queued messages until one advances time; True if one did (and lockstep applies)."""
+        for link in self.links:
+            while True:
+                msg = link.next_message()
+                if msg is None:
+                    break
+                if self.px.handle(msg, link) and self.lockstep_enabled:
+                    self._grant(msg)
+                    return True
+        return False
+
+    def _grant(self, msg) -> None:
+        stamp = int(msg.time_usec)
+        period = 0
+        if self._last_stamp_us is not None and stamp > self._last_stamp_us:
+            delta = stamp - self._last_stamp_us
+            if 1000 <= delta <= 100_000:
+                period = delta
+        self._last_stamp_us = stamp if stamp > 0 else None
+        if not period:
+            period = int(round(self.px.params["SIM_LOCKSTEP_DT"] * 1000))
+        steps = max(1, int(round(period / self.step_us)))
+        if not self.engaged:
+            if self.frozen_start and not self._ever_engaged:
+                self.px.reset_stream_schedule()
+            self.engaged = self._ever_engaged = True
+            self.log(f"lockstep: engaged at t={self.plant.time_us / 1e6:.3f} s, "
+                     f"{steps * self.step_us / 1000:.1f} ms per actuator message")
+        self.period_us = steps * self.step_us
+        self.budget += steps
+
+    def _wait(self, timeout: float) -> None:
+        if timeout > 0 and self._fds:
+            select.select(self._fds, [], [], timeout)
+        elif timeout > 0:
+            time.sleep(timeout)
+
+    # ---------------------------------------------------------------- loop
+    def run(self, should_stop, max_sim_s: float | None = None, status=None, status_every_s: float = 1.0) -> None:
+        """Run until ``should_stop()`` is true (or ``max_sim_s`` of simulation time has passed)."""
+        end_us = None if max_sim_s is None else self.plant.time_us + int(max_sim_s * 1e6)
+        next_status = time.monotonic() + status_every_s
+        waiting_since = None
+        while not should_stop():
+            if end_us is not None and self.plant.time_us >= end_us:
+                break
+            if status is not None and time.monotonic() >= next_status:
+                next_status = time.monotonic() + status_every_s
+                status(self)
+            if self.engaged:
+                if self.budget > 0:
+                    self.step()
+                    self.budget -= 1
+                    if self.budget == 0:
+                        self.lockstep_periods += 1
+                        self.px.service_streams()
+                    continue
+                if self._pump():
+                    waiting_since = None
+                    continue
+                now = time.monotonic()
+                waiting_since = waiting_since or now
+                if now - waiting_since > self.wait_s:
+                    self.fallbacks += 1
+                    self.engaged = False
+                    waiting_since = None
+                    self.log(f"lockstep: no actuator message for {self.wait_s:.2f} s at "
+                             f"t={self.plant.time_us / 1e6:.3f} s; running in real time")
+                    self._rebase()
+                    continue
+                self._wait(self.wait_s - (now - waiting_since))
+                continue
+            if self.frozen_start and not self._ever_engaged:
+                self._frozen_tick()
+                continue
+            self._realtime_tick()
+
+    def _realtime_tick(self) -> None:
+        target = self._rt_sim0 + (time.monotonic() - self._rt_wall0) * 1e6 * self.factor
+        n = 0
+        while self.plant.time_us + self.step_us <= target and n < 50:
+            self.step()
+            self.px.service_streams()
+            n += 1
+        if target - self.plant.time_us > 200_000:  # machine too slow for real time: do not spiral
+            self._rebase()
+        if self._pump():
+            return  # lockstep engaged: the period is stepped at once
+        lag_us = self.plant.time_us + self.step_us - target
+        self._wait(max(0.0, lag_us * 1e-6 / self.factor))
+
+    def _frozen_tick(self) -> None:
+        schedule = self._rt_sim0 + int((time.monotonic() - self._rt_wall0) * 1e6)
+        self.px.service_streams(schedule_us=schedule)
+        if not self._pump():
+            self._wait(0.002)
+
+
+def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.0.0.1:14540",
+                           gcs_url: str | None = "udpout:127.0.0.1:14550", lockstep: bool = True,
+                           realtime_factor: float = 1.0, params: dict | None = None, frozen_start: bool = False,
+                           lockstep_wait_s: float = 0.5, system_id: int = 1, log=print) -> PixhawkLoop:
+    """Wire plant → HilBridge (1 physics step per exchange) → SoftwarePixhawk → MAVLink links."""
+    from .hil import HilBridge
+    from .link import MavlinkLink
+    from .pixhawk import SoftwarePixhawk
+    from .pixhawk_nav import load_airframe_toml
+    from .pixhawk_streams import GCS_DEFAULT_HZ, ONBOARD_DEFAULT_HZ
+    from .transport import open_transport
+
+    af = load_airframe_toml(cfg.airframe)
+    bridge_end, px_end = InProcessLink.pair()
+    bridge = HilBridge(plant, bridge_end, steps_per_exchange=1, log=log)
+    px = SoftwarePixhawk(airframe=cfg.airframe, kind=af["airframe"]["kind"], mav_type=int(af["airframe"]["mav_type"]),
+                         output_names=plant.output_names, hil_link=px_end,
+                         home=(cfg.home_lat_deg, cfg.home_lon_deg, cfg.home_alt_m),
+                         in_air=str(cfg.initial).startswith("air"), seed=cfg.seed, params=params,
+                         sensor_noise=cfg.sensor_noise, system_id=system_id, log=log)
+    links = []
+    for name, url, rates in (("offboard", mavlink_url, ONBOARD_DEFAULT_HZ), ("gcs", gcs_url, GCS_DEFAULT_HZ)):
+        if url:
+            link = MavlinkLink(open_transport(url), system_id, px.compid)
+            px.add_link(name, link, rates)
+            links.append(link)
+    return PixhawkLoop(plant, bridge, px, links, lockstep=lockstep, realtime_factor=realtime_factor,
+                       lockstep_wait_s=lockstep_wait_s, frozen_start=frozen_start, log=log)
