@@ -57,6 +57,29 @@ def test_limits_always_respected_and_normalisation_in_range(alloc):
                 assert -1e-12 <= n <= 1.0 + 1e-12
 
 
+def test_achieved_is_the_effectiveness_applied_to_the_limited_signals(alloc):
+    """Saturated or not, the achieved wrench is B(op) x of the signals sent, B from the one function."""
+    for f, m in random_wrenches(alloc, 40, seed=9):
+        res = alloc.allocate(f, m, (4.0, 0.0, 1.0), 0.01)
+        b = np.array(alloc.effectiveness(alloc.operating_point))
+        w = b @ np.array(alloc.variables(res.signals))
+        ach = np.array([res.achieved_force, *res.achieved_moment])
+        np.testing.assert_allclose(ach, w, rtol=1e-9, atol=1e-9 * np.abs(w).max())
+
+
+def test_column_scaling_factorisation_matches_effectiveness(alloc):
+    """B(op) = B(unit op) · diag(s(op)) — what the fast inverses and the QP rely on."""
+    assert alloc.separable
+    rng = np.random.default_rng(4)
+    b1 = alloc.effectiveness_matrix(alloc.unit_operating_point())
+    for _ in range(10):
+        op = type(alloc.operating_point or alloc.unit_operating_point())(
+            tuple(rng.uniform(0.0, 0.5, len(alloc.airframe.rotors))),
+            tuple(rng.uniform(3.0, 40.0, len(alloc.airframe.surfaces))), alloc.unit_operating_point().gamma_rad)
+        np.testing.assert_allclose(alloc.effectiveness_matrix(op), b1 * np.array(alloc.column_scales(op)),
+                                   rtol=1e-12, atol=0)
+
+
 def test_normalisation_mapping(alloc):
     af = alloc.airframe
     res = alloc.allocate(af.mass_kg * 9.81, (0.0, 0.0, 0.0), ZERO, 0.005)

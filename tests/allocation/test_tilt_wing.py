@@ -44,6 +44,12 @@ def test_table1_axes_rotate_with_the_wing(gamma_deg):
     assert geom.surface_arm[0] == pytest.approx(np.cross(r9, d).tolist(), abs=1e-12)
 
 
+def test_cached_unit_matrix_equals_effectiveness_at_any_tilt(tw):
+    for g in np.linspace(0.0, math.pi / 2, 13):
+        exact = tw.effectiveness_matrix(tw.unit_operating_point_at(float(g)))
+        np.testing.assert_allclose(tw.unit_matrix(float(g)), exact, rtol=1e-12, atol=1e-15)
+
+
 @pytest.mark.parametrize("gamma_deg", TILTS_DEG)
 def test_equals_unconstrained_least_norm_when_no_limit_active(tw, gamma_deg):
     tw.set_tilt(math.radians(gamma_deg))

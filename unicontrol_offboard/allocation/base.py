@@ -151,6 +151,9 @@ class Allocator:
         self._all_rotors = len(self.rotor_outputs) == self.n
         if self._all_rotors:
             self._idle_rpm, self._inv_rpm_range = p.idle_rpm, 1.0 / (p.max_rpm - p.idle_rpm)
+        self.separable = p is None or _proportional(p.k_q_poly, p.k_t_poly)
+        self._kt0 = p.k_t(0.0) if p is not None else 1.0
+        self._scales_op, self._scales = None, None
         self._const_op = None
         if not self._j_matters and not self._filters and self._gamma() is None:
             self._const_op = OperatingPoint(self._j_zero, (), None)
@@ -188,6 +191,29 @@ class Allocator:
         """J = 0 and every slipstream at its hover floor (γ as currently set)."""
         v = tuple(self._source_floor[k] for k in self._surface_source)
         return OperatingPoint((0.0,) * len(self.airframe.rotors), v, self._gamma())
+
+    def column_scales(self, op: OperatingPoint) -> list[float]:
+        """``s(op)`` with ``B(op) = B₁ diag(s(op))``, ``B₁ = B(unit_operating_point())``.
+
+        Each column of ``B`` is a fixed vector times one scalar of the operating point: ``k_t(J_j)``
+        for a propeller (exactly so when ``k_q(J)/k_t(J)`` is constant — true of all Table 1 data;
+        ``separable`` says whether it holds), ``c v_s²`` for a surface (Eq. 60), 1 for a flapper.
+        Tests check the factorisation against :meth:`effectiveness`."""
+        if op is self._scales_op:
+            return self._scales
+        s = [1.0] * self.n
+        p = self.airframe.propeller
+        for k, i in enumerate(self.rotor_outputs):
+            s[i] = p.k_t(op.j[k]) / self._kt0
+        for k, i in enumerate(self.surface_outputs):
+            v = op.v_s[k]
+            s[i] = v * v
+        self._scales_op, self._scales = op, s
+        return s
+
+    def unit_operating_point(self) -> OperatingPoint:
+        """J = 0 for every rotor, v_s = 1 m/s for every surface (γ as currently set)."""
+        return OperatingPoint((0.0,) * len(self.airframe.rotors), (1.0,) * len(self.airframe.surfaces), self._gamma())
 
     def variables(self, signals: Sequence[float]) -> tuple[float, ...]:
         """Signals (RPM / deg / Hz) → effectiveness variables (RPM² / deg / N)."""
@@ -316,3 +342,11 @@ class Allocator:
             u = sig[i] = fl.g_inv(x[i])
             nrm[i] = u / fl.max_hz
         return tuple(sig), tuple(nrm)
+
+
+def _proportional(a: Sequence[float], b: Sequence[float]) -> bool:
+    """Is polynomial ``a`` a constant multiple of ``b`` (``b(0) > 0``)?"""
+    n = max(len(a), len(b))
+    a, b = list(a) + [0.0] * (n - len(a)), list(b) + [0.0] * (n - len(b))
+    kappa = a[0] / b[0]
+    return all(abs(x - kappa * y) <= 1e-12 * (abs(x) + abs(kappa * y)) + 1e-300 for x, y in zip(a, b))

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from typing import Sequence
-
 import numpy as np
 
 from ..airframe import Airframe
@@ -15,11 +13,8 @@ from .geometry import Matrix
 class SquareAllocator(Allocator):
     """Four outputs for four wrench axes: ``x = B(op)⁻¹ w``, limits by sequential desaturation.
 
-    Fast exact inverse: each column of ``B`` is a fixed vector times a scalar of the operating point —
-    ``k_t(J_j)`` for a propeller (when ``k_q(J)/k_t(J)`` is constant, as in all Table 1 data),
-    ``c v_s²`` for a surface (Eq. 60), 1 for a flapper — so ``B(op) = B₁ diag(s(op))`` with ``B₁`` the
-    effectiveness at J = 0, v_s = 1 m/s, and ``B(op)⁻¹ = diag(1/s) B₁⁻¹``. ``B₁⁻¹`` is computed once
-    from :meth:`effectiveness`. Otherwise ``B(op)`` is inverted numerically every step. When ``B``
+    Fast exact inverse: when ``B(op) = B₁ diag(s(op))`` (see :meth:`Allocator.column_scales`),
+    ``B(op)⁻¹ = diag(1/s) B₁⁻¹`` with ``B₁⁻¹`` computed once from :meth:`effectiveness`. Otherwise ``B(op)`` is inverted numerically every step. When ``B``
     does not depend on the operating point at all (quadrotor, constant k_t, k_q) it is cached.
     """
 
@@ -29,18 +24,13 @@ class SquareAllocator(Allocator):
         super().__init__(airframe, axis_priority)
         if self.n != 4:
             raise ValueError(f"{airframe.source_path}: a square allocation needs 4 outputs, has {self.n}")
-        p = airframe.propeller
-        self._separable = p is None or _proportional(p.k_q_poly, p.k_t_poly)
         self._binv_const = self._binv1 = None
         if self.constant_effectiveness:
             self._b_const = self.effectiveness(self.hover_operating_point())
             self._binv_const = self._numeric_inverse(self._b_const)
-        elif self._separable:
-            unit = OperatingPoint((0.0,) * len(airframe.rotors), (1.0,) * len(airframe.surfaces), self._gamma())
-            self._b1 = self.effectiveness(unit)
+        elif self.separable:
+            self._b1 = self.effectiveness(self.unit_operating_point())
             self._binv1 = np.linalg.inv(np.array(self._b1, dtype=float)).tolist()  # rows
-            self._kt0 = p.k_t(0.0) if p is not None else 1.0
-        self._scales_op, self._scales = None, None
         tol = [1e-9 * (b - a) for a, b in zip(self.lo, self.hi)]  # as desaturation.at_limit_flags
         self._lo_in = tuple(a + t for a, t in zip(self.lo, tol))
         self._hi_in = tuple(b - t for b, t in zip(self.hi, tol))
@@ -48,20 +38,6 @@ class SquareAllocator(Allocator):
     @staticmethod
     def _numeric_inverse(b: Matrix) -> tuple[tuple[float, ...], ...]:
         return tuple(map(tuple, np.linalg.inv(np.array(b, dtype=float)).tolist()))  # rows of B⁻¹
-
-    def column_scales(self, op: OperatingPoint) -> list[float]:
-        """``s(op)`` of ``B(op) = B₁ diag(s)`` (separable case)."""
-        if op is self._scales_op:
-            return self._scales
-        s = [1.0] * self.n
-        p = self.airframe.propeller
-        for k, i in enumerate(self.rotor_outputs):
-            s[i] = p.k_t(op.j[k]) / self._kt0
-        for k, i in enumerate(self.surface_outputs):
-            v = op.v_s[k]
-            s[i] = v * v
-        self._scales_op, self._scales = op, s
-        return s
 
     def inverse_rows(self, op: OperatingPoint) -> tuple[tuple[float, ...], ...]:
         """Rows of ``B(op)⁻¹`` (``[i][a]``: variable ``i`` for a unit wrench on axis ``a``)."""
@@ -111,11 +87,3 @@ class SquareAllocator(Allocator):
         lo, hi = self.lo, self.hi
         x, _ = sequential_desaturation(self.inverse_rows(op), w, lo, hi, self.axis_priority)
         return x, at_limit_flags(x, lo, hi), None
-
-
-def _proportional(a: Sequence[float], b: Sequence[float]) -> bool:
-    """Is polynomial ``a`` a constant multiple of ``b`` (``b(0) > 0``)?"""
-    n = max(len(a), len(b))
-    a, b = list(a) + [0.0] * (n - len(a)), list(b) + [0.0] * (n - len(b))
-    kappa = a[0] / b[0]
-    return all(abs(x - kappa * y) <= 1e-12 * (abs(x) + abs(kappa * y)) + 1e-300 for x, y in zip(a, b))

@@ -35,7 +35,6 @@ from ..airframe import Airframe, Propeller
 from ..control.types import NonFiniteInputError
 from ..frames import GRAVITY_M_S2, Vec3, cross
 from .base import Allocator, OperatingPoint
-from .desaturation import at_limit_flags
 from .geometry import Geometry, Matrix, columns_to_matrix, make_geometry, require_structure, rotor_column, \
     surface_column
 
@@ -107,6 +106,11 @@ class TiltWingAllocator(Allocator):
         self._f0 = np.zeros(n)
         self._sense = np.array([0] * n + [EQUALITY] * 4, dtype=np.int32)
         self._sense_box = np.zeros(n, dtype=np.int32)
+        self._bu = np.concatenate((self.z_hi, np.zeros(4)))
+        self._bl = np.concatenate((self.z_lo, np.zeros(4)))
+        tol = 1e-9 * (self.z_hi - self.z_lo)  # as desaturation.at_limit_flags
+        self._z_lo_in, self._z_hi_in = self.z_lo + tol, self.z_hi - tol
+        self._b1_gamma, self._b1, self._a1, self._b1_ends = None, None, None, None
 
     # ------------------------------------------------------------------------------- tilt
     def set_tilt(self, gamma_rad: float) -> None:
@@ -134,17 +138,52 @@ class TiltWingAllocator(Allocator):
         return effectiveness(self.geometry_at(op.gamma_rad), self.airframe.propeller, op)
 
     # -------------------------------------------------------------------------------- QP
+    def _scaled_matrix(self, op: OperatingPoint) -> np.ndarray:
+        """``B(op)`` in QP scaling (columns × s, rows × row_scale). Separable case: from
+        ``B₁(γ) diag(s(op))`` with ``B₁(γ)`` cached per tilt."""
+        if not self.separable:
+            return np.array(self.effectiveness(op)) * self.scale * self.row_scale[:, None]
+        if op.gamma_rad != self._b1_gamma:
+            self._b1 = self.unit_matrix(op.gamma_rad)
+            self._a1 = self._b1 * self.scale * self.row_scale[:, None]
+            self._b1_gamma = op.gamma_rad
+        return self._a1 * np.array(self.column_scales(op))
+
+    def unit_matrix(self, gamma_rad: float) -> np.ndarray:
+        """``B₁(γ)`` = effectiveness at J = 0, v_s = 1 m/s. f̂_b(γ) and d̂(γ) are linear in (cos γ, sin γ)
+        and the force row does not depend on γ, so ``B₁(γ) = [F; cos γ M(0°) + sin γ M(90°)]`` with F, M
+        taken once from :func:`effectiveness` at γ = 0° and 90° (exact; checked by the tests)."""
+        if self._b1_ends is None:
+            b0 = np.array(self.effectiveness(self.unit_operating_point_at(0.0)))
+            b90 = np.array(self.effectiveness(self.unit_operating_point_at(math.pi / 2)))
+            self._b1_ends = (b0, b90)
+        b0, b90 = self._b1_ends
+        out = math.cos(gamma_rad) * b0 + math.sin(gamma_rad) * b90
+        out[0] = b0[0]
+        return out
+
+    def unit_operating_point_at(self, gamma_rad: float) -> OperatingPoint:
+        return OperatingPoint((0.0,) * 8, (1.0,) * len(self.airframe.surfaces), gamma_rad)
+
     def _solve(self, f_c, m, op):
-        a = np.array(self.effectiveness(op)) * self.scale * self.row_scale[:, None]
+        a = self._scaled_matrix(op)
         wz = np.array((f_c, m[0], m[1], m[2])) * self.row_scale
-        z, _, flag, _ = daqp.solve(self.H, self._f0, a, np.concatenate((self.z_hi, wz)),
-                                   np.concatenate((self.z_lo, wz)), self._sense)
+        n = self.n
+        bu, bl = self._bu, self._bl
+        bu[n:] = wz
+        bl[n:] = wz
+        z, _, flag, _ = daqp.solve(self.H, self._f0, a, bu, bl, self._sense)
         feasible = flag >= 1
         if not feasible:
             z = self._best_achievable(a, wz)
         z = np.minimum(np.maximum(z, self.z_lo), self.z_hi)
-        x = tuple((z * self.scale).tolist())
-        return x, at_limit_flags(z.tolist(), self.z_lo.tolist(), self.z_hi.tolist(), 1e-9), feasible
+        flags = tuple(((z <= self._z_lo_in) | (z >= self._z_hi_in)).tolist())
+        return tuple((z * self.scale).tolist()), flags, feasible
+
+    def _achieved(self, op: OperatingPoint, x) -> list[float]:
+        if self.separable and op.gamma_rad == self._b1_gamma:  # B(op) x = B₁(γ) (s ∘ x)
+            return (self._b1 @ (np.array(self.column_scales(op)) * x)).tolist()
+        return super()._achieved(op, x)
 
     def _best_achievable(self, a: np.ndarray, wz: np.ndarray) -> np.ndarray:
         """Lexicographic least-squares wrench error by axis priority (module docstring)."""
