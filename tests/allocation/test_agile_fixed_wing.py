@@ -109,3 +109,20 @@ def test_slipstream_includes_forward_speed(fw):
     assert fw.operating_point.j[0] == pytest.approx(
         min(0.5, math.hypot(12.0, 1.0) / (2 * af.propeller.radius_m * fw.allocate(2.0, ZERO, v_b, 2.0).signals[0] / 60)),
         rel=1e-6)
+
+
+def test_idle_throttle_clip_equals_generic_desaturation(fw):
+    """The direct clip of the decoupled throttle (fast path) is what sequential desaturation gives."""
+    from unicontrol_offboard.allocation.desaturation import sequential_desaturation
+
+    rng = np.random.default_rng(8)
+    for _ in range(20):
+        f = float(rng.uniform(-1.0, 0.2))  # below idle thrust
+        m = tuple(float(v) for v in rng.uniform(-0.05, 0.05, 3))
+        res = fw.allocate(f, m, (6.0, 0.0, 0.0), 0.01)
+        op = fw.operating_point
+        ref, limited = sequential_desaturation(fw.inverse_rows(op), (f, *m), fw.lo, fw.hi, fw.axis_priority)
+        assert limited
+        np.testing.assert_allclose(res.variables, ref, rtol=1e-12)
+        assert res.saturated_flags[0] and res.normalized[0] == 0.0
+        np.testing.assert_allclose(res.achieved_moment, m, rtol=1e-9)

@@ -120,3 +120,18 @@ def test_thrust_limits_idle_and_max(quad):
 def test_max_speed_from_thrust_to_weight():
     af = airframe("quadrotor")
     assert 4 * af.propeller.k_t(0) * af.propeller.max_rpm ** 2 == pytest.approx(2.9 * weight(af))
+
+
+def test_axis_priority_is_data():
+    af = airframe("quadrotor")
+    yaw_first = make_allocator(af, axis_priority=((0,), (3,), (1, 2)))
+    f, m = weight(af), (3.0, 1.5, 0.1)  # roll/pitch beyond reach; 0.1 N·m yaw fits alone (max 0.12)
+    res = yaw_first.allocate(f, m, ZERO, 0.005)
+    assert res.achieved_force == pytest.approx(f, rel=1e-9)
+    assert res.achieved_moment[2] == pytest.approx(0.1, rel=1e-9)
+    assert res.achieved_moment[0] < 3.0
+    default = make_allocator(af).allocate(f, m, ZERO, 0.005)
+    assert default.achieved_moment[0] > res.achieved_moment[0]
+    for bad in (((1,), (0,), (2, 3)), ((0,), (1, 2)), ((0,), (1, 1), (2, 3))):
+        with pytest.raises(ValueError):
+            make_allocator(af, axis_priority=bad)

@@ -44,6 +44,19 @@ def test_table1_axes_rotate_with_the_wing(gamma_deg):
     assert geom.surface_arm[0] == pytest.approx(np.cross(r9, d).tolist(), abs=1e-12)
 
 
+def test_surface_moments_change_role_with_tilt(tw):
+    """Hover (γ = 90°): d̂ along ±x behind the CG → both surfaces yaw (+z for positive deflection).
+    Cruise (γ = 0°): d̂ along ±z → elevons: same-sign roll, opposite pitch."""
+    i, j = tw.names.index("surface_left"), tw.names.index("surface_right")
+    tw.set_tilt(math.pi / 2)
+    b = tw.effectiveness_matrix(tw.hover_operating_point())
+    assert b[3, i] > 0 and b[3, j] > 0 and b[1, i] == b[2, i] == b[1, j] == b[2, j] == 0
+    tw.set_tilt(0.0)
+    b = tw.effectiveness_matrix(tw.hover_operating_point())
+    assert b[1, i] < 0 and b[1, j] < 0 and b[2, i] == pytest.approx(-b[2, j]) and b[2, i] != 0
+    assert abs(b[3, i]) < 1e-12 and abs(b[3, j]) < 1e-12
+
+
 def test_cached_unit_matrix_equals_effectiveness_at_any_tilt(tw):
     for g in np.linspace(0.0, math.pi / 2, 13):
         exact = tw.effectiveness_matrix(tw.unit_operating_point_at(float(g)))

@@ -39,11 +39,6 @@ def propeller_thrust(prop: Propeller, rpm: float, j: float = 0.0) -> float:
     return prop.k_t(j) * rpm * rpm
 
 
-def propeller_torque(prop: Propeller, rpm: float, j: float = 0.0) -> float:
-    """Eq. (58b): magnitude ``k_q(J) u²`` of the reaction torque along ±f̂_b (N·m)."""
-    return prop.k_q(j) * rpm * rpm
-
-
 # --------------------------------------------------------------------------------------------
 # control surface slipstream, Eq. (60)–(61)
 
@@ -63,11 +58,6 @@ def hover_slipstream_floor(mass_kg: float, n_thrusters: int, disk_area_m2: float
                            g: float, rho: float = RHO_SEA_LEVEL_KG_M3) -> float:
     """The lower bound of Sect. 4.1.2: Eq. (61) with ``v_bl = 0`` and ``||u_k^f|| = m g / n_thrusters``."""
     return slipstream_speed(0.0, mass_kg * g / n_thrusters, disk_area_m2, rho)
-
-
-def surface_force(c: float, v_s: float, deflection_deg: float) -> float:
-    """Eq. (60a): magnitude ``c_j v_s² u_j`` of a surface force along d̂_j (N, signed with the deflection)."""
-    return c * v_s * v_s * deflection_deg
 
 
 class SecondOrderLowPass:

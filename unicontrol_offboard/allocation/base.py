@@ -1,4 +1,4 @@
-"""The common allocation interface (Sect. 4): operating point, result, and the per-step machinery.
+"""The common allocation interface (Sect. 4): the per-step machinery shared by every airframe.
 
 Wrench ``w = [f^c, m_x, m_y, m_z]`` — force along f̂_b (N) and moment in F_b (FRD, N·m), Eq. (63).
 Effectiveness variables ``x`` (one per output, in ``airframe.outputs`` order, the paper's choice):
@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import math
 import operator
-from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
@@ -39,49 +38,7 @@ from ..frames import GRAVITY_M_S2, Vec3
 from .actuators import SecondOrderLowPass, advance_ratio, hover_slipstream_floor, slipstream_speed
 from .desaturation import DEFAULT_AXIS_PRIORITY, check_priority
 from .geometry import Matrix
-
-
-@dataclass(frozen=True)
-class OperatingPoint:
-    """What the effectiveness depends on besides geometry."""
-
-    j: tuple[float, ...]  # advance ratio per rotor (airframe.rotors order), Eq. (59)
-    v_s: tuple[float, ...]  # filtered, floored slipstream per surface (airframe.surfaces order), m/s
-    gamma_rad: float | None = None  # wing tilt γ (tilt-wing only)
-
-    @classmethod
-    def _make(cls, j, v_s, gamma_rad) -> "OperatingPoint":
-        """Fast constructor for the control loop (fills the instance dict directly; same result)."""
-        obj = object.__new__(cls)
-        obj.__dict__.update(j=j, v_s=v_s, gamma_rad=gamma_rad)
-        return obj
-
-
-@dataclass(frozen=True)
-class AllocationResult:
-    names: tuple[str, ...]  # airframe.outputs
-    signals: tuple[float, ...]  # RPM / deg / Hz, outputs order
-    units: tuple[str, ...]
-    normalized: tuple[float, ...]  # PX4 style, see module docstring
-    commanded_force: float
-    commanded_moment: Vec3
-    achieved_force: float  # B(op) x of the limited signals, same effectiveness
-    achieved_moment: Vec3
-    saturated: bool
-    saturated_flags: tuple[bool, ...]  # output held at one of its limits
-    variables: tuple[float, ...]  # x: u² (RPM²) / deg / flapper thrust (N)
-    feasible: bool | None = None  # tilt-wing QP: commanded wrench achievable within limits
-
-    @classmethod
-    def _make(cls, names, signals, units, normalized, commanded_force, commanded_moment, achieved_force,
-              achieved_moment, saturated, saturated_flags, variables, feasible) -> "AllocationResult":
-        """Fast constructor for the control loop (fills the instance dict directly; same result)."""
-        obj = object.__new__(cls)
-        obj.__dict__.update(
-            names=names, signals=signals, units=units, normalized=normalized, commanded_force=commanded_force,
-            commanded_moment=commanded_moment, achieved_force=achieved_force, achieved_moment=achieved_moment,
-            saturated=saturated, saturated_flags=saturated_flags, variables=variables, feasible=feasible)
-        return obj
+from .results import AllocationResult, OperatingPoint
 
 
 def _raise_nonfinite(f_c, m_c, v_b, dt) -> None:
@@ -202,9 +159,10 @@ class Allocator:
         if op is self._scales_op:
             return self._scales
         s = [1.0] * self.n
-        p = self.airframe.propeller
-        for k, i in enumerate(self.rotor_outputs):
-            s[i] = p.k_t(op.j[k]) / self._kt0
+        if self._j_matters:
+            p = self.airframe.propeller
+            for k, i in enumerate(self.rotor_outputs):
+                s[i] = p.k_t(op.j[k]) / self._kt0
         for k, i in enumerate(self.surface_outputs):
             v = op.v_s[k]
             s[i] = v * v
@@ -313,7 +271,7 @@ class Allocator:
             p, v2 = self.airframe.propeller, self._v_bl * self._v_bl
             for k, i in enumerate(self._source_out):
                 r = self._source_rotor[k]
-                thrust = p.k_t(op.j[r]) * x[i] if r is not None else x[i]
+                thrust = (p.k_t(op.j[r]) if self._j_matters else self._kt0) * x[i] if r is not None else x[i]
                 v = math.sqrt(v2 + (thrust if thrust > 0.0 else 0.0) * self._source_2_over_rho_a[k])
                 self._vs_in[k] = v if v > self._source_floor[k] else self._source_floor[k]
         self._op = op

@@ -24,6 +24,7 @@ The achieved wrench ``B x`` is returned by the caller beside the commanded one.
 
 from __future__ import annotations
 
+import math
 from typing import Sequence
 
 DEFAULT_AXIS_PRIORITY: tuple[tuple[int, ...], ...] = ((0,), (1, 2), (3,))
@@ -42,15 +43,21 @@ def check_priority(priority: Sequence[Sequence[int]]) -> tuple[tuple[int, ...], 
 
 
 def force_interval(c0: Sequence[float], lo: Sequence[float], hi: Sequence[float]) -> tuple[float, float]:
-    """Forces ``F`` with ``lo ≤ F·c0 ≤ hi`` (``(+1, −1)``-style empty interval when there is none)."""
-    f_lo, f_hi = -float("inf"), float("inf")
+    """Forces ``F`` with ``lo ≤ F·c0 ≤ hi`` (an empty interval ``lo > hi`` when there is none)."""
+    f_lo, f_hi = -math.inf, math.inf
     for ci, a, b in zip(c0, lo, hi):
         if ci > 0.0:
-            f_lo, f_hi = max(f_lo, a / ci), min(f_hi, b / ci)
+            t, u = a / ci, b / ci
         elif ci < 0.0:
-            f_lo, f_hi = max(f_lo, b / ci), min(f_hi, a / ci)
+            t, u = b / ci, a / ci
         elif a > 0.0 or b < 0.0:
             return 1.0, -1.0
+        else:
+            continue
+        if t > f_lo:
+            f_lo = t
+        if u < f_hi:
+            f_hi = u
     return f_lo, f_hi
 
 
@@ -72,31 +79,46 @@ def max_step(x: Sequence[float], d: Sequence[float], lo: Sequence[float], hi: Se
 def sequential_desaturation(binv_rows: Sequence[Sequence[float]], w: Sequence[float],
                             lo: Sequence[float], hi: Sequence[float],
                             priority: tuple[tuple[int, ...], ...] = DEFAULT_AXIS_PRIORITY,
+                            x: Sequence[float] | None = None, f_interval: tuple[float, float] | None = None,
                             ) -> tuple[tuple[float, ...], bool]:
     """``(x, limited)``: the allocation of ``w`` within ``[lo, hi]`` by the strategy above.
 
     ``binv_rows[i]`` is row ``i`` of ``B⁻¹`` (``binv_rows[i][a]``: variable ``i`` for a unit wrench on
     axis ``a``). ``limited`` is False when the exact solution ``B⁻¹ w`` was already inside the box.
+    ``x`` (the exact solution) and ``f_interval`` (:func:`force_interval` of column 0) may be passed
+    when the caller has them.
     """
     w0, w1, w2, w3 = w
-    x = [r[0] * w0 + r[1] * w1 + r[2] * w2 + r[3] * w3 for r in binv_rows]
+    if x is None:
+        x = [r[0] * w0 + r[1] * w1 + r[2] * w2 + r[3] * w3 for r in binv_rows]
     for xi, a, b in zip(x, lo, hi):
         if xi < a or xi > b:
             break
     else:
         return tuple(x), False
-    f_lo, f_hi = force_interval([r[0] for r in binv_rows], lo, hi)
+    f_lo, f_hi = f_interval or force_interval([r[0] for r in binv_rows], lo, hi)
     if f_lo > f_hi:  # no force keeps every actuator in its box: clip (cannot happen for sane data)
-        return tuple(min(max(xi, a), b) for xi, a, b in zip(x, lo, hi)), True
-    f = min(max(w0, f_lo), f_hi)
+        return tuple([a if xi < a else b if xi > b else xi for xi, a, b in zip(x, lo, hi)]), True
+    f = f_lo if w0 < f_lo else f_hi if w0 > f_hi else w0
     xs = [r[0] * f for r in binv_rows]
     for group in priority[1:]:
-        d = [sum(r[a] * w[a] for a in group) for r in binv_rows]
+        if len(group) == 1:
+            a = group[0]
+            wa = w[a]
+            if not wa:
+                continue
+            d = [r[a] * wa for r in binv_rows]
+        elif len(group) == 2:
+            a, b = group
+            wa, wb = w[a], w[b]
+            d = [r[a] * wa + r[b] * wb for r in binv_rows]
+        else:
+            d = [sum([r[a] * w[a] for a in group]) for r in binv_rows]
         alpha = max_step(xs, d, lo, hi)
         if alpha > 0.0:
             xs = [xi + alpha * di for xi, di in zip(xs, d)]
     # round-off can leave a variable a hair outside its box
-    return tuple(min(max(xi, a), b) for xi, a, b in zip(xs, lo, hi)), True
+    return tuple([a if xi < a else b if xi > b else xi for xi, a, b in zip(xs, lo, hi)]), True
 
 
 def at_limit_flags(x: Sequence[float], lo: Sequence[float], hi: Sequence[float],

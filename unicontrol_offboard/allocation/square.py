@@ -6,7 +6,7 @@ import numpy as np
 
 from ..airframe import Airframe
 from .base import Allocator, OperatingPoint
-from .desaturation import at_limit_flags, sequential_desaturation
+from .desaturation import at_limit_flags, force_interval, sequential_desaturation
 from .geometry import Matrix
 
 
@@ -31,6 +31,17 @@ class SquareAllocator(Allocator):
         elif self.separable:
             self._b1 = self.effectiveness(self.unit_operating_point())
             self._binv1 = np.linalg.inv(np.array(self._b1, dtype=float)).tolist()  # rows
+        # force-only outputs: their B⁻¹ row has no moment part and no other output carries force
+        # (throttle of Eq. 69, flapper of Eq. 75-76). Clipping them is then exactly what the
+        # sequential desaturation does, so it is done directly (see solve_wrench).
+        rows1 = self._binv_const or self._binv1
+        self._force_only: tuple[int, ...] = ()
+        if rows1 is not None:
+            fo = tuple(i for i, r in enumerate(rows1) if r[0] != 0.0 and r[1] == r[2] == r[3] == 0.0)
+            if all(rows1[i][0] == 0.0 for i in range(self.n) if i not in fo):
+                self._force_only = fo
+        self._f_interval = force_interval([r[0] for r in self._binv_const], self.lo, self.hi) \
+            if self._binv_const is not None else None
         tol = [1e-9 * (b - a) for a, b in zip(self.lo, self.hi)]  # as desaturation.at_limit_flags
         self._lo_in = tuple(a + t for a, t in zip(self.lo, tol))
         self._hi_in = tuple(b - t for b, t in zip(self.hi, tol))
@@ -78,12 +89,19 @@ class SquareAllocator(Allocator):
                  for r, si in zip(self._binv1, self.column_scales(op))]
         else:
             x = None
-        if x is not None:
-            for xi, a, b in zip(x, self._lo_in, self._hi_in):
-                if not a < xi < b:
-                    break
-            else:
-                return tuple(x), self._no_flags, None
         lo, hi = self.lo, self.hi
-        x, _ = sequential_desaturation(self.inverse_rows(op), w, lo, hi, self.axis_priority)
+        if x is not None:
+            out = None
+            for i, xi, a, b in zip(range(self.n), x, self._lo_in, self._hi_in):
+                if not a < xi < b:
+                    if i not in self._force_only:
+                        break
+                    out = i
+            else:
+                if out is None:
+                    return tuple(x), self._no_flags, None
+                for i in self._force_only:  # only decoupled force outputs at/over a limit: clip them
+                    x[i] = lo[i] if x[i] < lo[i] else hi[i] if x[i] > hi[i] else x[i]
+                return tuple(x), at_limit_flags(x, lo, hi), None
+        x, _ = sequential_desaturation(self.inverse_rows(op), w, lo, hi, self.axis_priority, x, self._f_interval)
         return x, at_limit_flags(x, lo, hi), None

@@ -21,7 +21,8 @@ When no limit is active the result is the unconstrained weighted least-norm solu
 limits (daqp reports infeasible) the result says ``feasible=False`` and is the best achievable one,
 lexicographically by the axis priority (default thrust, then roll+pitch, then yaw): for each group in
 turn, minimise the squared (scaled) error of that group's axes plus ``ε ½ Σ (w_j z_j)²``, within the
-box and keeping the already-achieved values of the previous groups as equalities.
+box and keeping the already-achieved values of the previous groups as equalities (first tried in one
+QP with all but the last group exact, the usual case of an unreachable yaw).
 """
 
 from __future__ import annotations
@@ -185,26 +186,38 @@ class TiltWingAllocator(Allocator):
             return (self._b1 @ (np.array(self.column_scales(op)) * x)).tolist()
         return super()._achieved(op, x)
 
-    def _best_achievable(self, a: np.ndarray, wz: np.ndarray) -> np.ndarray:
-        """Lexicographic least-squares wrench error by axis priority (module docstring)."""
+    def _stage(self, a: np.ndarray, wz: np.ndarray, group: list[int], rows: list[int],
+               beq: np.ndarray | None) -> np.ndarray | None:
+        """min ½‖(a z − wz)_group‖² + ε ½ zᵀHz  s.t. box and ``a[rows] z = beq``; None if daqp fails."""
+        ag = a[group]
+        h = ag.T @ ag + self.regularization * self.H
+        f = -(ag.T @ wz[group])
         n = self.n
-        h_reg = self.regularization * self.H
-        z = np.minimum(np.maximum(np.zeros(n), self.z_lo), self.z_hi)
+        if rows:
+            sol, _, flag, _ = daqp.solve(h, f, a[rows], np.concatenate((self.z_hi, beq)),
+                                         np.concatenate((self.z_lo, beq)),
+                                         np.array([0] * n + [EQUALITY] * len(rows), dtype=np.int32))
+        else:
+            sol, _, flag, _ = daqp.solve(h, f, np.zeros((0, n)), self.z_hi, self.z_lo, self._sense_box)
+        return np.minimum(np.maximum(sol, self.z_lo), self.z_hi) if flag >= 1 else None
+
+    def _best_achievable(self, a: np.ndarray, wz: np.ndarray) -> np.ndarray:
+        """Lexicographic least-squares wrench error by axis priority (module docstring).
+
+        Shortcut for the common case (only the last group — yaw — out of reach): one QP with every
+        other group met exactly and the last group's error minimised. If that is infeasible too, the
+        groups are taken one at a time."""
+        groups = [list(g) for g in self.axis_priority]
+        head = [ax for g in groups[:-1] for ax in g]
+        z = self._stage(a, wz, groups[-1], head, wz[head])
+        if z is not None:
+            return z
+        z = np.minimum(np.maximum(np.zeros(self.n), self.z_lo), self.z_hi)
         rows: list[int] = []
-        for group in self.axis_priority:
-            g = list(group)
-            ag = a[g]
-            h = ag.T @ ag + h_reg
-            f = -(ag.T @ wz[g])
-            if rows:
-                beq = a[rows] @ z
-                sol, _, flag, _ = daqp.solve(h, f, a[rows], np.concatenate((self.z_hi, beq)),
-                                             np.concatenate((self.z_lo, beq)),
-                                             np.array([0] * n + [EQUALITY] * len(rows), dtype=np.int32))
-            else:
-                sol, _, flag, _ = daqp.solve(h, f, np.zeros((0, n)), self.z_hi, self.z_lo, self._sense_box)
-            if flag < 1:  # numerical trouble: keep what the previous groups achieved
+        for g in groups:
+            sol = self._stage(a, wz, g, rows, a[rows] @ z if rows else None)
+            if sol is None:  # numerical trouble: keep what the previous groups achieved
                 break
-            z = np.minimum(np.maximum(sol, self.z_lo), self.z_hi)
+            z = sol
             rows += g
         return z
