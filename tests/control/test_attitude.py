@@ -120,3 +120,17 @@ def test_gyroscopic_term_mu():
     w = np.array(st.omega_b)
     assert np.allclose(m1 - m0, np.cross(w, inertia @ w))
     assert np.linalg.norm(m1 - m0) > 0.0
+
+
+def test_diagonal_fast_path_equals_general_law():
+    """Eq. (14): the elementwise path used for diagonal I, K_ap, K_ad equals the matrix form."""
+    from unicontrol_offboard.control.attitude import control_moment, control_moment_diagonal
+
+    c_bi = fr.dcm_bi(fr.q_from_euler(0.3, -0.2, 1.0))
+    c_ri = fr.dcm_bi(fr.q_from_euler(0.1, 0.4, -0.5))
+    inertia = ((0.004, 0, 0), (0, 0.016, 0), (0, 0, 0.019))
+    kp, kd = ((110, 0, 0), (0, 110, 0), (0, 0, 22)), ((20, 0, 0), (0, 20, 0), (0, 0, 4))
+    args = (1.0, (0.1, -0.2, 0.3), c_bi, c_ri, (1.0, -2.0, 3.0), (0.5, 0.0, -0.2))
+    full = control_moment(inertia, kp, kd, *args)
+    fast = control_moment_diagonal((0.004, 0.016, 0.019), (110, 110, 22), (20, 20, 4), *args)
+    assert np.allclose(full, fast, rtol=1e-12, atol=1e-15)

@@ -48,3 +48,23 @@ def control_moment(inertia: Mat3, k_ap: Mat3, k_ad: Mat3, mu: float, e_b: Vec3, 
              m[1] + mu * (wz * iw[0] - wx * iw[2]),
              m[2] + mu * (wx * iw[1] - wy * iw[0]))
     return m
+
+
+def control_moment_diagonal(i_diag: Vec3, kp: Vec3, kd: Vec3, mu: float, e_b: Vec3, c_bi: Mat3, c_ri: Mat3,
+                            omega_b: Vec3, omega_ref_r: Vec3) -> Vec3:
+    """Eq. (14) for diagonal I, K_ap and K_ad (all of our airframes): the same law, elementwise."""
+    if omega_ref_r[0] or omega_ref_r[1] or omega_ref_r[2]:
+        w_ref_b = matvec(c_bi, mat_t_vec(c_ri, omega_ref_r))
+    else:
+        w_ref_b = omega_ref_r
+    wx, wy, wz = omega_b
+    ix, iy, iz = i_diag
+    mx = ix * (kp[0] * e_b[0] + kd[0] * (w_ref_b[0] - wx))
+    my = iy * (kp[1] * e_b[1] + kd[1] * (w_ref_b[1] - wy))
+    mz = iz * (kp[2] * e_b[2] + kd[2] * (w_ref_b[2] - wz))
+    if mu:
+        # ω × I ω with I diagonal
+        mx += mu * (wy * iz * wz - wz * iy * wy)
+        my += mu * (wz * ix * wx - wx * iz * wz)
+        mz += mu * (wx * iy * wy - wy * ix * wx)
+    return (mx, my, mz)

@@ -12,7 +12,7 @@ import math
 from ..airframe import Airframe, Gains
 from ..frames import Vec3, dcm_bi
 from .aero import make_aero_model
-from .attitude import attitude_error, control_moment
+from .attitude import attitude_error, control_moment, control_moment_diagonal
 from .force import ForceController
 from .position import augment_reference, theta_triad
 from .types import ControlOutput, NonFiniteInputError, Reference, State, require_finite
@@ -21,11 +21,28 @@ from .types import ControlOutput, NonFiniteInputError, Reference, State, require
 class UnifiedController:
     def __init__(self, airframe: Airframe, gains: Gains | None = None, force_axis_b: Vec3 | None = None):
         self.airframe = airframe
-        self.gains = gains if gains is not None else airframe.gains
+        self._gains = gains if gains is not None else airframe.gains
         self.force_axis_b = tuple(force_axis_b) if force_axis_b is not None else airframe.force_axis_b
         self.mass_kg = airframe.mass_kg
         self.inertia = airframe.inertia_kg_m2
         self.force = ForceController(airframe.mass_kg, airframe.fc_max_n, make_aero_model(airframe.aero))
+        self._diag = None
+        self.gains = self._gains  # runs the setter: precomputes the diagonal fast path
+
+    @property
+    def gains(self) -> Gains:
+        return self._gains
+
+    @gains.setter
+    def gains(self, g: Gains) -> None:
+        """Any gain may change between two steps; the diagonal fast path of Eq. (14) is re-derived."""
+        self._gains = g
+        self._theta_max_rad = math.radians(g.theta_max_deg)
+        mats = (self.inertia, g.K_ap, g.K_ad)
+        if all(m[i][j] == 0.0 for m in mats for i in range(3) for j in range(3) if i != j):
+            self._diag = tuple((m[0][0], m[1][1], m[2][2]) for m in mats)
+        else:
+            self._diag = None
 
     def set_gains(self, **values) -> None:
         """Change gains between steps: K_pp, K_pd, K_ap, K_ad (scalar, 3-vector or 3×3), K_v, K_hp, K_hi, mu."""
@@ -46,15 +63,18 @@ class UnifiedController:
                                ("reference.omega_r", ref.omega_r)):
                 require_finite(name, vals)
             raise NonFiniteInputError("state/reference values overflow")
-        q = _unit(state.q, "state.q")
-        q_ref = _unit(ref.q, "reference.q")
-        g = self.gains
+        q, q_ref = state.q, ref.q
+        if abs(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] - 1.0) > 1e-12:
+            q = _unit(q, "state.q")
+        if abs(q_ref[0] * q_ref[0] + q_ref[1] * q_ref[1] + q_ref[2] * q_ref[2] + q_ref[3] * q_ref[3] - 1.0) > 1e-12:
+            q_ref = _unit(q_ref, "reference.q")
+        g = self._gains
         f_hat = self.force_axis_b
 
         c_bi, c_ri = dcm_bi(q), dcm_bi(q_ref)
         if ref.position_control and (g.K_pp or g.K_pd):
             theta = theta_triad(f_hat, c_bi, c_ri, state.v_b, state.p_i, ref.p_i, ref.v_r, g.K_pp, g.K_pd,
-                                math.radians(g.theta_max_deg))
+                                self._theta_max_rad)
             q_aug = augment_reference(q_ref, theta)
         else:
             theta, q_aug = (0.0, 0.0, 0.0), q_ref
@@ -62,9 +82,12 @@ class UnifiedController:
         fc, fc_raw, a_des = self.force.update(c_bi, state.v_b, state.p_i[2], c_ri, ref.v_r, ref.p_i[2], f_hat,
                                               g.K_v, g.K_hp, g.K_hi, g.height_integral_limit_m_s, dt)
         e_b = attitude_error(q, q_aug)
-        m_c = control_moment(self.inertia, g.K_ap, g.K_ad, g.mu, e_b, c_bi, c_ri, state.omega_b, ref.omega_r)
-        return ControlOutput(f_c=fc, m_c=m_c, q_ref_aug=q_aug, e_b=e_b, theta=theta, a_des_b=a_des,
-                             f_c_unclamped=fc_raw)
+        if self._diag is not None:
+            i_d, kp_d, kd_d = self._diag
+            m_c = control_moment_diagonal(i_d, kp_d, kd_d, g.mu, e_b, c_bi, c_ri, state.omega_b, ref.omega_r)
+        else:
+            m_c = control_moment(self.inertia, g.K_ap, g.K_ad, g.mu, e_b, c_bi, c_ri, state.omega_b, ref.omega_r)
+        return ControlOutput(fc, m_c, q_aug, e_b, theta, a_des, fc_raw)
 
 
 def _unit(q, name: str):

@@ -41,10 +41,10 @@ class ForceController:
         fa = self.aero(v_b)
         h_old = k_hp * dh + k_hi * self.height_integral_m_s
         # f^c with the previous integral (C_bi g_i = g·hz_b)
-        fc = 0.0
-        for k in range(3):
-            a_k = k_v * (v_ref_b[k] - v_b[k]) + hz_b[k] * h_old
-            fc += (-m * GRAVITY_M_S2 * hz_b[k] - fa[k] + m * a_k) * f_hat_b[k]
+        mg = m * GRAVITY_M_S2
+        fc = ((-mg * hz_b[0] - fa[0] + m * (k_v * (v_ref_b[0] - v_b[0]) + hz_b[0] * h_old)) * f_hat_b[0]
+              + (-mg * hz_b[1] - fa[1] + m * (k_v * (v_ref_b[1] - v_b[1]) + hz_b[1] * h_old)) * f_hat_b[1]
+              + (-mg * hz_b[2] - fa[2] + m * (k_v * (v_ref_b[2] - v_b[2]) + hz_b[2] * h_old)) * f_hat_b[2])
         # conditional integration: integrating changes f^c by m K_hi ΔI (hz_b · f̂_b); skip it when f^c is
         # already at a limit and the change would push it further in
         gain = m * k_hi * (hz_b[0] * f_hat_b[0] + hz_b[1] * f_hat_b[1] + hz_b[2] * f_hat_b[2])

@@ -15,11 +15,12 @@ def theta_triad(f_hat_b: Vec3, c_bi: Mat3, c_ri: Mat3, v_b: Vec3, p_i: Vec3, p_r
     ``c_bi``/``c_ri`` are the DCMs from F_i to F_b / F_r (``frames.dcm_bi`` of q / q^ref);
     ``f̂_r^ref`` is component-wise equal to ``f̂_b``.
     """
-    dp_r = matvec(c_ri, (p_ref_i[0] - p_i[0], p_ref_i[1] - p_i[1], p_ref_i[2] - p_i[2]))
-    v_r = matvec(c_ri, mat_t_vec(c_bi, v_b))
-    ex = k_pp * dp_r[0] + k_pd * (v_ref_r[0] - v_r[0])
-    ey = k_pp * dp_r[1] + k_pd * (v_ref_r[1] - v_r[1])
-    ez = k_pp * dp_r[2] + k_pd * (v_ref_r[2] - v_r[2])
+    # C_ri is linear: K_pp C_ri Δp_i − K_pd C_ri v_i = C_ri (K_pp Δp_i − K_pd v_i), one product fewer
+    v_i = mat_t_vec(c_bi, v_b)
+    e = matvec(c_ri, (k_pp * (p_ref_i[0] - p_i[0]) - k_pd * v_i[0],
+                      k_pp * (p_ref_i[1] - p_i[1]) - k_pd * v_i[1],
+                      k_pp * (p_ref_i[2] - p_i[2]) - k_pd * v_i[2]))
+    ex, ey, ez = e[0] + k_pd * v_ref_r[0], e[1] + k_pd * v_ref_r[1], e[2] + k_pd * v_ref_r[2]
     fx, fy, fz = f_hat_b[0], f_hat_b[1], f_hat_b[2]
     tx, ty, tz = fy * ez - fz * ey, fz * ex - fx * ez, fx * ey - fy * ex
     lim = theta_max_rad

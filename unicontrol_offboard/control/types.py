@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from typing import NamedTuple
 
 from ..frames import IDENTITY_Q, Quat, Vec3
 
@@ -43,16 +44,18 @@ class Reference:
     position_control: bool = True
 
 
-@dataclass(frozen=True, slots=True)
-class ControlOutput:
-    """f_c (N, along f̂_b, in [0, f_c,max]), m_c (N·m, FRD) and what a log needs."""
+class ControlOutput(NamedTuple):
+    """f_c (N, along f̂_b, in [0, f_c,max]), m_c (N·m, FRD) and what a log needs.
+
+    A NamedTuple rather than a frozen dataclass: it is built once per control step, and a frozen
+    dataclass's ``__init__`` costs several times more."""
 
     f_c: float
     m_c: Vec3
     q_ref_aug: Quat  # q̄^ref, Eq. (8)
     e_b: Vec3  # Eq. (13), rad
     theta: Vec3  # Θ after the ±θ_max clamp, Eq. (6), rad
-    a_des_b: Vec3 = field(default=ZERO3)  # Eq. (9)
+    a_des_b: Vec3 = ZERO3  # Eq. (9)
     f_c_unclamped: float = 0.0
 
 
