@@ -4,8 +4,8 @@
 
 Each airframe gets a slowly varying, realistic command sequence at the 200 Hz control period: force
 near the hover (or cruise) value, moments sweeping ±15 % of the airframe's authority, a varying body
-velocity; a few percent of the calls saturate. The tilt-wing is measured at a fixed tilt and with γ
-changing every call (the geometry is rebuilt then). ``measure_ns`` and ``summary_us`` are reusable by
+velocity. A second run per airframe sweeps the moments to 1.2× authority so that most calls saturate
+(desaturation / best-achievable QP path). The tilt-wing is also measured with γ changing every call. ``measure_ns`` and ``summary_us`` are reusable by
 a combined controller + allocation benchmark.
 """
 
@@ -43,7 +43,7 @@ def summary_us(times_ns: np.ndarray) -> tuple[float, float]:
     return float(np.median(times_ns)) / 1e3, float(np.percentile(times_ns, 99)) / 1e3
 
 
-def command_sequence(alloc, n: int):
+def command_sequence(alloc, n: int, moment_fraction: float = 0.15):
     """(f_c, m_c, v_b) per call, as tuples of floats."""
     af = alloc.airframe
     b = alloc.effectiveness_matrix(alloc.hover_operating_point())
@@ -54,16 +54,17 @@ def command_sequence(alloc, n: int):
     for k in range(n):
         t = k * DT_S
         f = (0.4 if cruise else 1.0) * w * (1.0 + 0.1 * math.sin(0.9 * t))
-        m = tuple(float(0.15 * a * math.sin(w_ * t + ph)) for a, w_, ph in zip(auth, (2.1, 1.7, 0.6), (0.0, 1.0, 2.0)))
+        m = tuple(float(moment_fraction * a * math.sin(w_ * t + ph)) for a, w_, ph in zip(auth, (2.1, 1.7, 0.6), (0.0, 1.0, 2.0)))
         v = (8.0 + math.sin(0.3 * t), 0.3 * math.cos(t), 0.2) if cruise else (0.5 * math.sin(0.2 * t), 0.2, 0.1)
         seq.append((f, m, v))
     return seq
 
 
-def bench(kind: str, calls: int, vary_tilt: bool = False) -> tuple[float, float, float]:
+def bench(kind: str, calls: int, vary_tilt: bool = False, moment_fraction: float = 0.15
+          ) -> tuple[float, float, float]:
     """(median µs, p99 µs, fraction of saturated calls)."""
     alloc = make_allocator(load_airframe(kind))
-    seq = command_sequence(alloc, calls)
+    seq = command_sequence(alloc, calls, moment_fraction)
     n = len(seq)
     allocate = alloc.allocate
     saturated = [0]
@@ -89,12 +90,12 @@ def main() -> None:
     ap.add_argument("--calls", type=int, default=20000)
     args = ap.parse_args()
     print(f"allocate() per call, {args.calls} calls each after 1000 warm-up, dt = {DT_S * 1e3:g} ms")
-    print(f"{'airframe':<22} {'median µs':>10} {'p99 µs':>10} {'saturated':>10}")
-    rows = [(k, False) for k in KINDS] + [("tilt_wing", True)]
-    for kind, vary in rows:
-        med, p99, sat = bench(kind, args.calls, vary)
-        label = kind + (" (γ varying)" if vary else "")
-        print(f"{label:<22} {med:10.2f} {p99:10.2f} {sat:9.1%}")
+    print(f"{'airframe':<28} {'median µs':>10} {'p99 µs':>10} {'saturated':>10}")
+    rows = [(k, False, 0.15) for k in KINDS] + [("tilt_wing", True, 0.15)] + [(k, False, 1.2) for k in KINDS]
+    for kind, vary, frac in rows:
+        med, p99, sat = bench(kind, args.calls, vary, frac)
+        label = kind + (" (γ varying)" if vary else "") + (" (saturating)" if frac > 1 else "")
+        print(f"{label:<28} {med:10.2f} {p99:10.2f} {sat:9.1%}")
 
 
 if __name__ == "__main__":

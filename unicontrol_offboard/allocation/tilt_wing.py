@@ -5,7 +5,9 @@ prescribed per step (:meth:`TiltWingAllocator.set_tilt`, Sect. 4.2.5). Table 1: 
 −sin γ]``, ``d̂_9 = [sin γ, 0, cos γ]``, ``d̂_10 = −d̂_9``. Everything on the wings turns with them about
 the body y axis: the file gives the surface directions at γ = 90° (``DATA_TILT_DEG``) and they are
 rotated by ``R_y(γ − 90°)`` (which maps [0, 0, −1] to f̂_b(γ) and d̂_9(90°) = [1, 0, 0] to d̂_9(γ)).
-Propeller and surface positions are taken on the wing pivots, so they do not move with γ.
+Propeller and surface positions are taken on the wing pivots, so they do not move with γ. Eq. (77)–(78)
+print ``u_j^s`` for the propellers where Eq. (58) has ``u_j^s²``; we use ``u²`` (the constraints are
+linear in it, as the paper's "linear constraints in the design variables" requires).
 
 QP (solved with the ``daqp`` package; formulation ours):
 
@@ -112,6 +114,12 @@ class TiltWingAllocator(Allocator):
         tol = 1e-9 * (self.z_hi - self.z_lo)  # as desaturation.at_limit_flags
         self._z_lo_in, self._z_hi_in = self.z_lo + tol, self.z_hi - tol
         self._b1_gamma, self._b1, self._a1, self._b1_ends = None, None, None, None
+        self._h_reg = self.regularization * self.H
+        self._groups = [list(g) for g in self.axis_priority]
+        self._row_index: dict = {}
+        self._buffers: dict = {}
+        self._no_rows = np.zeros((0, n))
+        self._x_np, self._x_tuple = np.zeros(n), None
 
     # ------------------------------------------------------------------------------- tilt
     def set_tilt(self, gamma_rad: float) -> None:
@@ -179,27 +187,49 @@ class TiltWingAllocator(Allocator):
             z = self._best_achievable(a, wz)
         z = np.minimum(np.maximum(z, self.z_lo), self.z_hi)
         flags = tuple(((z <= self._z_lo_in) | (z >= self._z_hi_in)).tolist())
-        return tuple((z * self.scale).tolist()), flags, feasible
+        x = z * self.scale
+        self._x_np, self._x_tuple = x, tuple(x.tolist())
+        return self._x_tuple, flags, feasible
 
     def _achieved(self, op: OperatingPoint, x) -> list[float]:
         if self.separable and op.gamma_rad == self._b1_gamma:  # B(op) x = B₁(γ) (s ∘ x)
-            return (self._b1 @ (np.array(self.column_scales(op)) * x)).tolist()
+            xa = self._x_np if x is self._x_tuple else np.asarray(x, dtype=float)
+            return (self._b1 @ (np.array(self.column_scales(op)) * xa)).tolist()
         return super()._achieved(op, x)
+
+    def _rows(self, axes: list[int]):
+        """Index for the rows ``axes`` of a 4-row array: a slice (a view) when contiguous."""
+        key = tuple(axes)
+        r = self._row_index.get(key)
+        if r is None:
+            r = slice(axes[0], axes[-1] + 1) if axes == list(range(axes[0], axes[-1] + 1)) else list(axes)
+            self._row_index[key] = r
+        return r
 
     def _stage(self, a: np.ndarray, wz: np.ndarray, group: list[int], rows: list[int],
                beq: np.ndarray | None) -> np.ndarray | None:
         """min ½‖(a z − wz)_group‖² + ε ½ zᵀHz  s.t. box and ``a[rows] z = beq``; None if daqp fails."""
-        ag = a[group]
-        h = ag.T @ ag + self.regularization * self.H
-        f = -(ag.T @ wz[group])
-        n = self.n
-        if rows:
-            sol, _, flag, _ = daqp.solve(h, f, a[rows], np.concatenate((self.z_hi, beq)),
-                                         np.concatenate((self.z_lo, beq)),
-                                         np.array([0] * n + [EQUALITY] * len(rows), dtype=np.int32))
+        g = self._rows(group)
+        ag = a[g]
+        h = ag.T @ ag + self._h_reg
+        f = -(ag.T @ wz[g])
+        k = len(rows)
+        if k:
+            bu, bl, sense = self._stage_buffers(k)
+            bu[self.n:] = beq
+            bl[self.n:] = beq
+            sol, _, flag, _ = daqp.solve(h, f, a[self._rows(rows)], bu, bl, sense)
         else:
-            sol, _, flag, _ = daqp.solve(h, f, np.zeros((0, n)), self.z_hi, self.z_lo, self._sense_box)
+            sol, _, flag, _ = daqp.solve(h, f, self._no_rows, self.z_hi, self.z_lo, self._sense_box)
         return np.minimum(np.maximum(sol, self.z_lo), self.z_hi) if flag >= 1 else None
+
+    def _stage_buffers(self, k: int):
+        buf = self._buffers.get(k)
+        if buf is None:
+            buf = (np.concatenate((self.z_hi, np.zeros(k))), np.concatenate((self.z_lo, np.zeros(k))),
+                   np.array([0] * self.n + [EQUALITY] * k, dtype=np.int32))
+            self._buffers[k] = buf
+        return buf
 
     def _best_achievable(self, a: np.ndarray, wz: np.ndarray) -> np.ndarray:
         """Lexicographic least-squares wrench error by axis priority (module docstring).
@@ -207,17 +237,25 @@ class TiltWingAllocator(Allocator):
         Shortcut for the common case (only the last group — yaw — out of reach): one QP with every
         other group met exactly and the last group's error minimised. If that is infeasible too, the
         groups are taken one at a time."""
-        groups = [list(g) for g in self.axis_priority]
+        groups = self._groups
         head = [ax for g in groups[:-1] for ax in g]
-        z = self._stage(a, wz, groups[-1], head, wz[head])
+        z = self._stage(a, wz, groups[-1], head, wz[self._rows(head)])
         if z is not None:
             return z
-        z = np.minimum(np.maximum(np.zeros(self.n), self.z_lo), self.z_hi)
-        rows: list[int] = []
-        for g in groups:
-            sol = self._stage(a, wz, g, rows, a[rows] @ z if rows else None)
+        # the first group is the force axis alone (check_priority): over the box its row spans an
+        # interval, so its best achievable value is the clamped command — no QP needed
+        r0 = a[0]
+        f_lo = float(np.minimum(r0 * self.z_lo, r0 * self.z_hi).sum())
+        f_hi = float(np.maximum(r0 * self.z_lo, r0 * self.z_hi).sum())
+        rows, beq, z = [0], np.array([min(max(float(wz[0]), f_lo), f_hi)]), None
+        for g in groups[1:]:
+            sol = self._stage(a, wz, g, rows, beq)
             if sol is None:  # numerical trouble: keep what the previous groups achieved
                 break
-            z = sol
-            rows += g
+            z, rows = sol, rows + g
+            beq = a[self._rows(rows)] @ z
+        if z is None:
+            z = self._stage(a, wz, groups[0], [], None)
+            if z is None:
+                z = np.minimum(np.maximum(np.zeros(self.n), self.z_lo), self.z_hi)
         return z
