@@ -87,9 +87,17 @@ def _split_sets(items):
     for item in items:
         name, sep, value = item.partition("=")
         if not sep or not name:
-            raise SystemExit(f"unicontrol-plant: --set {item!r}: expected NAME=VALUE")
+            raise ValueError(f"--set {item!r}: expected NAME=VALUE")
         (params if name in PARAM_NAMES else plant_sets)[name] = _value(value)
     return params, plant_sets
+
+
+def _home(text: str) -> tuple[float, float, float]:
+    try:
+        lat, lon, alt = (float(x) for x in text.split(","))
+    except ValueError:
+        raise ValueError(f"--home {text!r}: expected LAT,LON,ALT_M") from None
+    return lat, lon, alt
 
 
 class _Stop:
@@ -114,11 +122,11 @@ def _announce(fields: dict, ready_file: str | None) -> None:
 
 def main(argv=None) -> int:
     args = _parser().parse_args(argv)
-    params, plant_sets = _split_sets(args.sets)
     try:
-        lat, lon, alt = (float(x) for x in args.home.split(","))
-    except ValueError:
-        print(f"unicontrol-plant: --home {args.home!r}: expected LAT,LON,ALT", file=sys.stderr)
+        params, plant_sets = _split_sets(args.sets)
+        lat, lon, alt = _home(args.home)
+    except ValueError as e:
+        print(f"unicontrol-plant: {e}", file=sys.stderr)
         return 2
     log = (lambda *a, **k: None) if args.quiet else (lambda text: print(text, file=sys.stderr, flush=True))
     try:

@@ -199,6 +199,10 @@ class Estimator:
         while len(self._buf) > 2 and self._buf[1].time_us <= horizon:
             self._buf.popleft()
 
+    @property
+    def ready(self) -> bool:
+        return bool(self._buf)
+
     def truth_at(self, now_us: int) -> TruthSample | None:
         """Latest truth sample taken at or before ``now_us - delay`` (oldest available if none)."""
         if not self._buf:

@@ -39,11 +39,13 @@ DEFAULT_STATE_INTERVAL_US = 5000  # 200 Hz
 
 
 def _i16(x: float) -> int:
-    return max(-32768, min(32767, int(round(x))))
+    i = int(x + 0.5) if x >= 0 else -int(0.5 - x)  # round half away from zero
+    return -32768 if i < -32768 else 32767 if i > 32767 else i
 
 
 def _u16(x: float) -> int:
-    return max(0, min(65535, int(round(x))))
+    i = int(x + 0.5) if x > 0 else 0
+    return 65535 if i > 65535 else i
 
 
 class ChannelMap:
@@ -58,6 +60,7 @@ class ChannelMap:
         self.channels = channels
         self.index = [self.output_names.index(c) if c else None for c in channels]
         self.is_motor = [n.startswith("Motor") for n in self.output_names]
+        self._plan = [(ch, dst) + self.limits(dst) for ch, dst in enumerate(self.index) if dst is not None]
 
     def limits(self, out: int) -> tuple[float, float]:
         return (0.0, 1.0) if self.is_motor[out] else (-1.0, 1.0)
@@ -65,19 +68,20 @@ class ChannelMap:
     def to_outputs(self, controls, counters: "HilStats | None" = None) -> list[float]:
         """Controls in channel order -> values in plant output order, clamped; NaN -> 0."""
         out = [0.0] * len(self.output_names)
-        for ch, dst in enumerate(self.index):
-            if dst is None or ch >= len(controls):
+        n = len(controls)
+        for ch, dst, lo, hi in self._plan:
+            if ch >= n:
                 continue
             v = float(controls[ch])
-            if v != v or math.isinf(v):
-                if counters is not None:
-                    counters.nan_controls += 1
-                v = 0.0
-            lo, hi = self.limits(dst)
-            if v < lo or v > hi:
-                if counters is not None:
-                    counters.clamped_controls += 1
-                v = lo if v < lo else hi
+            if not lo <= v <= hi:  # also true for NaN
+                if v != v or v in (math.inf, -math.inf):
+                    if counters is not None:
+                        counters.nan_controls += 1
+                    v = 0.0
+                else:
+                    if counters is not None:
+                        counters.clamped_controls += 1
+                    v = lo if v < lo else hi
             out[dst] = v
         return out
 
@@ -192,11 +196,11 @@ class HilBridge:
         tr = self.plant.truth
         q, w, v, acc = tr.q_nb, tr.omega_b_rad_s, tr.vel_ned_m_s, tr.accel_b_m_s2
         k = 1000.0 / G0_M_S2
+        tas = _u16(tr.airspeed_m_s * 100.0)
         return mavlink.MAVLink_hil_state_quaternion_message(
             t_us, [float(q[0]), float(q[1]), float(q[2]), float(q[3])], float(w[0]), float(w[1]), float(w[2]),
             int(round(tr.lat_deg * 1e7)), int(round(tr.lon_deg * 1e7)), int(round(tr.alt_msl_m * 1000.0)),
-            _i16(v[0] * 100), _i16(v[1] * 100), _i16(v[2] * 100),
-            _u16(tr.airspeed_m_s * 100), _u16(tr.airspeed_m_s * 100),
+            _i16(v[0] * 100.0), _i16(v[1] * 100.0), _i16(v[2] * 100.0), tas, tas,
             _i16(acc[0] * k), _i16(acc[1] * k), _i16(acc[2] * k))
 
     def _wait_actuators(self) -> None:

@@ -78,9 +78,12 @@ class MavlinkLink:
         for chunk in self.transport.read():
             self._buf += chunk
             out.extend(self._scan())
-            if self.transport.datagram and self._buf:  # a datagram ends mid-frame: it is truncated
+            if self.transport.datagram and self._buf:
+                # a datagram ends mid-frame: that frame is truncated; frames behind its start may be whole
                 self.stats.truncated += 1
-                self._buf.clear()
+                while self._buf:
+                    del self._buf[0]
+                    out.extend(self._scan())
         if len(self._buf) > _MAX_BUFFER:
             self.stats.garbage_bytes += len(self._buf)
             self._buf.clear()

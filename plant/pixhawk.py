@@ -250,7 +250,8 @@ class SoftwarePixhawk:
             self._next_land_check_us = now + 20_000
             est = self.estimator.estimate(now)
             if est is not None:
-                self.landing.update(now, est, self.armed, self.throttle())
+                ratio = self.nav.thrust_ratio(self.outputs) if self.multicopter else 0.0
+                self.landing.update(now, est, self.armed, ratio)
                 self._auto_disarm(now)
         self.outputs = self._compute_outputs(est, dt)
         self.hil.send(M.MAVLink_hil_actuator_controls_message(
@@ -271,6 +272,8 @@ class SoftwarePixhawk:
                 self.nav.reset(est)
                 self._nav_reset_pending = False
             land = self.mode == MODES["LAND"]
+            if land and self.landed:
+                return zero  # touched down: spool down while waiting for the auto-disarm
             return self.nav.update(est, dt, land, self.params["MPC_LAND_SPEED"])
         return zero  # MANUAL & co. without RC: motors idle
 

@@ -101,8 +101,8 @@ class MulticopterNav:
         vd = land_speed if land else _clip(1.0 * (self.hold[2] - p[2]), -1.0, 1.0)
         an, ae = _clip(2.0 * (vn - v[0]), -3.0, 3.0), _clip(2.0 * (ve - v[1]), -3.0, 3.0)
         ev = vd - v[2]
-        self.integ = _clip(self.integ + 2.0 * ev * dt, -4.0, 4.0)
-        ad = _clip(3.0 * ev + self.integ, -4.0, 4.0)
+        self.integ = _clip(self.integ + 2.0 * ev * dt, -4.0, 6.0)
+        ad = _clip(3.0 * ev + self.integ, -4.0, 7.0)  # on the ground this winds thrust down to ~0.3 g
         f = [an, ae, ad - G]  # desired specific force, NED
         h_max = math.tan(self.TILT_MAX) * -f[2]
         h = math.hypot(f[0], f[1])
@@ -129,6 +129,15 @@ class MulticopterNav:
             rpm = math.sqrt(max(float(t), 0.0) / self.k_t)
             out[self.out_index[k]] = _clip((rpm - self.idle) / span, 0.0, 1.0)
         return out
+
+
+    def thrust_ratio(self, outputs) -> float:
+        """Total rotor thrust of these outputs over the weight (for the land detector)."""
+        span, total = self.max_rpm - self.idle, 0.0
+        for k in self.out_index:
+            rpm = self.idle + _clip(outputs[k], 0.0, 1.0) * span
+            total += self.k_t * rpm * rpm
+        return total / (self.mass * G)
 
 
 class FixedWingNav:
@@ -182,18 +191,20 @@ def make_nav(airframe: str, kind: str, output_names):
 
 
 class LandDetector:
-    """Landed when slow, near-level vertical speed and (multicopter) low thrust, held for 0.5 s."""
+    """Landed when slow (|v_d| < 0.5 m/s, horizontal < 1 m/s; fixed wing < 2 m/s) and, for a multicopter,
+    disarmed or with rotor thrust below 0.7 of the weight — held for 0.5 s. (In free air that thrust
+    would accelerate the vehicle down past 0.5 m/s within the 0.5 s.)"""
 
     def __init__(self, multicopter: bool, landed: bool = True):
         self.mc = multicopter
         self.landed = landed
         self._since_us = None
 
-    def update(self, now_us: int, est, armed: bool, thrust: float) -> bool:
+    def update(self, now_us: int, est, armed: bool, thrust_ratio: float) -> bool:
         v = est.vel_ned_m_s
         vh = math.hypot(v[0], v[1])
         if self.mc:
-            cond = abs(v[2]) < 0.5 and vh < 1.0 and (not armed or thrust < 0.2)
+            cond = abs(v[2]) < 0.5 and vh < 1.0 and (not armed or thrust_ratio < 0.7)
         else:
             cond = abs(v[2]) < 0.5 and vh < 2.0
         if not cond:

@@ -90,17 +90,6 @@ def _cov(d: tuple[float, ...]) -> list[float]:
     return out
 
 
-class MessageBuilder:
-    """Builds each stream message from the pixhawk's current state (``px``: SoftwarePixhawk)."""
-
-    def __init__(self, px):
-        self.px = px
-
-    def build(self, msg_id: int, now_us: int, est):
-        fn = _BUILDERS.get(msg_id)
-        return None if fn is None else fn(self.px, now_us, est)
-
-
 def _ms(t_us: int) -> int:
     return (t_us // 1000) & 0xFFFFFFFF
 
@@ -111,7 +100,7 @@ def b_heartbeat(px, now, est):
 
 
 def b_sys_status(px, now, est):
-    health = _SENSORS if est is not None else 0
+    health = _SENSORS if px.estimator.ready else 0
     return M.MAVLink_sys_status_message(_SENSORS, _SENSORS, health, 100, 0xFFFF, -1, -1, 0,
                                         px.stats.bad_frames_total(), 0, 0, 0, 0)
 

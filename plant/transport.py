@@ -310,7 +310,8 @@ def open_transport(url: str, bind_host: str = "127.0.0.1") -> Transport:
         if not sep or not device:
             raise TransportError(f"{url}: expected serial:DEVICE:BAUD")
         try:
-            return SerialTransport(device, int(baud))
+            rate = int(baud)
         except ValueError:
             raise TransportError(f"{url}: baud {baud!r} is not an integer") from None
+        return SerialTransport(device, rate)
     raise TransportError(f"{url}: unknown scheme {scheme!r} (tcp, udpout, udpin, serial)")

@@ -129,6 +129,12 @@ class MavClient:
                 return m
         return None
 
+    def saw_text(self, part: str, timeout_s: float = 5.0) -> bool:
+        """A STATUSTEXT containing ``part`` arrived (already, or within ``timeout_s``)."""
+        if any(part in t for t in self.texts):
+            return True
+        return self.recv("STATUSTEXT", timeout_s, cond=lambda m: part in m.text) is not None
+
     def wait_heartbeat(self, timeout_s: float = 10.0):
         return self.recv("HEARTBEAT", timeout_s)
 
