@@ -1,0 +1,421 @@
+"""The plant's physics: a JSBSim model (airframes/jsbsim) stepped at the physics rate, with the
+plant's sensors and wind. JSBSim integrates the rigid body, gravity (WGS-84), atmosphere and
+wind; the models' rotor/propeller/aero forces are JSBSim external forces (see the XML files).
+
+Frames: JSBSim's body frame is FRD already; its local frame is NED. Everything leaving this
+module is SI and NED/FRD: ``q_nb`` is the Hamilton scalar-first quaternion of the body relative
+to NED (the paper's q, Sect. 2), built from JSBSim's Z-Y-X Euler angles.
+
+    plant = Plant(PlantConfig(airframe="quadrotor"))
+    plant.set_actuators([0.42] * 4, armed=True)
+    for _ in range(1000):
+        plant.step()
+    plant.truth, plant.sensors
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import tempfile
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Mapping, Sequence
+
+os.environ.setdefault("JSBSIM_DEBUG", "0")  # no banner / startup chatter
+import jsbsim  # noqa: E402
+import numpy as np  # noqa: E402
+
+from plant import geo  # noqa: E402
+from plant.model_check import ModelInfo, PlantModelError, check_properties, validate_model  # noqa: E402
+from plant.params import MASS_BALANCE_KNOBS, PlantConfigError, apply_property_knobs, patch_mass_balance, split_sets  # noqa: E402
+from plant.sensors import GpsFix, SensorConfig, SensorModel, SensorSample  # noqa: E402
+from plant.wind import WindDriver, WindSpecError, parse_wind  # noqa: E402
+
+__all__ = ["Plant", "PlantConfig", "Truth", "PlantModelError", "PlantConfigError", "SensorSample",
+           "GpsFix", "MODEL_ROOT", "AIRFRAMES"]
+
+MODEL_ROOT = Path(__file__).resolve().parents[1] / "airframes" / "jsbsim"
+AIRFRAMES = ("quadrotor", "agile_fixed_wing")
+FT = 0.3048
+LBF = 4.4482216
+SETTLE_S = 0.6          # ground start: seconds of settling on the contacts before t = 0
+
+
+@dataclass(frozen=True)
+class PlantConfig:
+    airframe: str = "quadrotor"
+    physics_hz: float = 1000.0
+    seed: int = 0
+    sets: Mapping[str, float] = field(default_factory=dict)
+    wind: str = "none"
+    initial: str = "ground"          # "ground" | "air:ALT_M[:SPEED_M_S]" (ALT above home)
+    home_lat_deg: float = geo.DEFAULT_HOME[0]
+    home_lon_deg: float = geo.DEFAULT_HOME[1]
+    home_alt_m: float = geo.DEFAULT_HOME[2]
+    sensor_noise: bool = True
+    model_root: str | None = None     # JSBSim root dir; default airframes/jsbsim
+
+
+@dataclass(frozen=True, slots=True)
+class Truth:
+    time_us: int
+    pos_ned_m: tuple[float, float, float]
+    vel_ned_m_s: tuple[float, float, float]
+    q_nb: tuple[float, float, float, float]
+    omega_b_rad_s: tuple[float, float, float]
+    accel_b_m_s2: tuple[float, float, float]
+    lat_deg: float
+    lon_deg: float
+    alt_msl_m: float
+    airspeed_m_s: float
+    on_ground: bool
+
+
+def parse_initial(text: str) -> tuple[str, float, float]:
+    """``ground`` or ``air:ALT_M[:SPEED_M_S]`` -> (kind, alt_m, speed_m_s)."""
+    parts = (text or "ground").strip().lower().split(":")
+    if parts == ["ground"]:
+        return "ground", 0.0, 0.0
+    try:
+        if parts[0] == "air" and len(parts) in (2, 3):
+            alt, speed = float(parts[1]), float(parts[2]) if len(parts) == 3 else 0.0
+            if alt > 0.0 and speed >= 0.0 and math.isfinite(alt + speed):
+                return "air", alt, speed
+    except ValueError:
+        pass
+    raise PlantConfigError(f"initial {text!r}: expected 'ground' or 'air:ALT_M:SPEED_M_S' (ALT > 0)")
+
+
+def euler_to_q(phi: float, th: float, psi: float) -> tuple[float, float, float, float]:
+    """Z-Y-X Euler angles -> q_nb (Hamilton, scalar first, body -> NED)."""
+    cf, sf = math.cos(0.5 * phi), math.sin(0.5 * phi)
+    ct, st = math.cos(0.5 * th), math.sin(0.5 * th)
+    cp, sp = math.cos(0.5 * psi), math.sin(0.5 * psi)
+    return (cf * ct * cp + sf * st * sp, sf * ct * cp - cf * st * sp,
+            cf * st * cp + sf * ct * sp, cf * ct * sp - sf * st * cp)
+
+
+class _CaptureLogger(jsbsim.FGLogger):
+    """Collects JSBSim's log records so a load failure can be reported in one exception."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.records: list[tuple[int, str]] = []
+        self._cur: list[str] = []
+        self._lvl = 0
+
+    def set_level(self, level) -> None:
+        self._lvl, self._cur = int(level), []
+
+    def file_location(self, filename, line) -> None:
+        self._cur.append(f"{filename}:{line}: ")
+
+    def message(self, message) -> None:
+        self._cur.append(message)
+
+    def format(self, fmt) -> None:
+        pass
+
+    def flush(self) -> None:
+        if self._cur and len(self.records) < 200:
+            self.records.append((self._lvl, "".join(self._cur).strip()))
+        self._cur = []
+
+
+class _RawReader:
+    """Cached JSBSim property nodes -> SI values (what the sensor models sample)."""
+
+    def __init__(self, fdm) -> None:
+        pm = fdm.get_property_manager()
+        g = lambda p: pm.get_node(p).get_double_value  # noqa: E731
+        self._a = (g("accelerations/a-pilot-x-ft_sec2"), g("accelerations/a-pilot-y-ft_sec2"),
+                   g("accelerations/a-pilot-z-ft_sec2"))
+        self._wi = (g("velocities/pi-rad_sec"), g("velocities/qi-rad_sec"), g("velocities/ri-rad_sec"))
+        self._w = (g("velocities/p-rad_sec"), g("velocities/q-rad_sec"), g("velocities/r-rad_sec"))
+        self._e = (g("attitude/phi-rad"), g("attitude/theta-rad"), g("attitude/psi-rad"))
+        self._pos = (g("position/lat-geod-deg"), g("position/long-gc-deg"), g("position/h-sl-meters"))
+        self._v = (g("velocities/v-north-fps"), g("velocities/v-east-fps"), g("velocities/v-down-fps"))
+        self._u, self._rho, self._vt = g("velocities/u-aero-fps"), g("atmosphere/rho-slugs_ft3"), g("velocities/vt-fps")
+        self._gear = (g("forces/fbx-gear-lbs"), g("forces/fby-gear-lbs"), g("forces/fbz-gear-lbs"))
+
+    def imu(self):
+        ax, ay, az = self._a
+        p, q, r = self._wi
+        return (ax() * FT, ay() * FT, az() * FT, p(), q(), r())
+
+    def euler(self):
+        a, b, c = self._e
+        return (a(), b(), c())
+
+    def alt_msl(self) -> float:
+        return self._pos[2]()
+
+    def u_air(self) -> float:
+        return self._u() * FT
+
+    def rho(self) -> float:
+        return self._rho() * 515.3788
+
+    def gps_state(self):
+        la, lo, h = self._pos
+        vn, ve, vd = self._v
+        return (la(), lo(), h(), vn() * FT, ve() * FT, vd() * FT)
+
+
+class Plant:
+    """One JSBSim airframe with sensors and wind (see the module docstring)."""
+
+    def __init__(self, cfg: PlantConfig) -> None:
+        self.cfg = cfg
+        if cfg.airframe not in AIRFRAMES:
+            raise PlantConfigError(f"unknown airframe {cfg.airframe!r}; known: {', '.join(AIRFRAMES)}")
+        if not (math.isfinite(cfg.physics_hz) and 50.0 <= cfg.physics_hz <= 20000.0):
+            raise PlantConfigError(f"physics_hz {cfg.physics_hz!r} must be within 50..20000")
+        self._init_kind, self._init_alt, self._init_speed = parse_initial(cfg.initial)
+        self._model_knobs, sensor_sets = split_sets(cfg.sets, cfg.airframe)
+        try:
+            self._sensor_cfg = SensorConfig.from_sets(sensor_sets)
+            self._wind_spec = parse_wind(cfg.wind)
+        except WindSpecError:
+            raise
+        except (ValueError, TypeError) as e:
+            raise PlantConfigError(str(e)) from None
+        self._tmp: tempfile.TemporaryDirectory | None = None
+        root = Path(cfg.model_root) if cfg.model_root else MODEL_ROOT
+        self.info: ModelInfo = validate_model(root, cfg.airframe)
+        if any(k in self._model_knobs for k in MASS_BALANCE_KNOBS):
+            root = self._patched_root(root)
+            self.info = validate_model(root, cfg.airframe)
+        self.model_root = root
+        self.output_names: tuple[str, ...] = self.info.outputs
+        self._motor = tuple(k == "motor" for k in self.info.output_kinds)
+        self._fdm = self._load(root)
+        pm = self._fdm.get_property_manager()
+        self._ctl = [pm.get_node(f"hil/control[{i}]").set_double_value for i in range(len(self.output_names))]
+        self._armed_node = pm.get_node("hil/armed").set_double_value
+        self._raw = _RawReader(self._fdm)
+        self._run = self._fdm.run
+        self._dt_us = 1e6 / cfg.physics_hz
+        self.bad_actuator_values = 0
+        self.trim = None
+        self._setup()
+
+    # ---- construction helpers -------------------------------------------------------------
+    def _patched_root(self, root: Path) -> Path:
+        """JSBSim reads mass properties only from XML: copy the model and patch its mass balance."""
+        self._tmp = tempfile.TemporaryDirectory(prefix="unicontrol-plant-")
+        dst = Path(self._tmp.name)
+        for sub in ("aircraft", "systems", "engine"):
+            if (root / sub).is_dir():
+                shutil.copytree(root / sub, dst / sub)
+        afile = dst / "aircraft" / self.cfg.airframe / f"{self.cfg.airframe}.xml"
+        tree = ET.parse(afile)
+        patch_mass_balance(tree.getroot(), self._model_knobs, str(afile))
+        tree.write(afile)
+        return dst
+
+    def _load(self, root: Path):
+        old = jsbsim.get_logger()
+        cap = _CaptureLogger()
+        jsbsim.set_logger(cap)
+        try:
+            fdm = jsbsim.FGFDMExec(str(root))
+            fdm.set_debug_level(0)
+            fdm.disable_output()
+            fdm.set_dt(1.0 / self.cfg.physics_hz)  # before loading: components keep the dt they see
+            ok = fdm.load_model(self.cfg.airframe)
+        except jsbsim.BaseError as e:
+            raise PlantModelError(self.info.aircraft_file, f"JSBSim refused the model: {e}") from None
+        finally:
+            jsbsim.set_logger(old)
+        if not ok:
+            errs = "; ".join(m for lvl, m in cap.records if lvl >= 3) or "load_model returned False"
+            raise PlantModelError(self.info.aircraft_file, f"JSBSim could not load the model: {errs}")
+        check_properties(fdm, self.info)
+        return fdm
+
+    def _setup(self) -> None:
+        cfg, fdm = self.cfg, self._fdm
+        ss = np.random.SeedSequence(int(cfg.seed))
+        s_sens, s_wind, s_jsb = ss.spawn(3)
+        apply_property_knobs(fdm, cfg.airframe, self._model_knobs)
+        self._wind = WindDriver(self._wind_spec, np.random.default_rng(s_wind), cfg.physics_hz)
+        self._wind.configure(fdm, int(s_jsb.generate_state(1)[0] & 0x7FFFFFFF))
+        self._frame = geo.LocalFrame(cfg.home_lat_deg, cfg.home_lon_deg, cfg.home_alt_m)
+        self._k = 0
+        for st in self._first_order_states():  # motors stopped, surfaces centred
+            fdm[st] = 0.0
+            fdm[st + "-prev"] = 0.0
+        self._primed = True
+        self._set_ic()
+        self._primed = self._init_kind != "air"
+        if self._init_kind == "ground":
+            self.set_actuators([0.0] * len(self.output_names), armed=False)
+            for _ in range(int(SETTLE_S * cfg.physics_hz)):
+                self._run()
+        self.bad_actuator_values = 0
+        self._sens = SensorModel(self._sensor_cfg, s_sens, cfg.physics_hz, self._frame, self._raw,
+                                 noise=cfg.sensor_noise, airspeed_sensor=cfg.airframe != "quadrotor")
+        self._next_evt = min(self._sens.next_event, self._wind.next_gust_step)
+        self._truth_k = self._sample_k = -1
+        self._last_pop = -1
+
+    def _set_ic(self) -> None:
+        cfg, fdm = self.cfg, self._fdm
+        fdm["ic/lat-geod-deg"] = cfg.home_lat_deg
+        fdm["ic/long-gc-deg"] = cfg.home_lon_deg
+        fdm["ic/terrain-elevation-ft"] = cfg.home_alt_m / FT
+        for p in ("ic/phi-rad", "ic/psi-true-rad", "ic/p-rad_sec", "ic/q-rad_sec", "ic/r-rad_sec",
+                  "ic/u-fps", "ic/v-fps", "ic/w-fps"):
+            fdm[p] = 0.0
+        if self._init_kind == "ground":
+            th = math.radians(self.info.defaults.get("params/ground-pitch-deg", 0.0))
+            depth = max(-x * math.sin(th) + z * math.cos(th) for x, _y, z in self.info.contacts_body_m)
+            fdm["ic/theta-rad"] = th
+            fdm["ic/h-agl-ft"] = (depth + 0.0005) / FT
+        else:
+            fdm["ic/h-agl-ft"] = self._init_alt / FT
+            th, a, b, v = 0.0, 0.0, 0.0, self._init_speed
+            if cfg.airframe == "agile_fixed_wing":
+                from plant.physics_trim import initial_trim
+                self.trim = initial_trim(self, v)
+                if self.trim is not None:
+                    th = a = self.trim.alpha_rad
+                    b = self.trim.beta_rad
+                else:
+                    th, v = math.pi / 2 - 1e-6, 0.0  # hang nose-up on the propeller
+            fdm["ic/theta-rad"] = th
+            fdm["ic/u-fps"] = v * math.cos(a) * math.cos(b) / FT
+            fdm["ic/v-fps"] = v * math.sin(b) / FT
+            fdm["ic/w-fps"] = v * math.sin(a) * math.cos(b) / FT
+        if not fdm.run_ic():
+            raise PlantModelError(self.info.aircraft_file, "JSBSim run_ic failed")
+
+    # ---- the interface -----------------------------------------------------------------
+    @property
+    def fdm(self):
+        """The JSBSim FGFDMExec (for tests, trim and diagnostics)."""
+        return self._fdm
+
+    @property
+    def time_us(self) -> int:
+        return int(round(self._k * self._dt_us))
+
+    @property
+    def step_index(self) -> int:
+        return self._k
+
+    def set_actuators(self, controls: Sequence[float], armed: bool) -> None:
+        """controls[i] -> output i: motors [0, 1] (0 idle .. 1 max speed), servos [-1, 1].
+        NaN/inf -> 0, out of range -> clamped; both counted in ``bad_actuator_values``.
+        Disarmed: motors stopped, servos 0. Before the first step of an air start, the motor
+        and servo states start at the commanded values."""
+        bad = 0
+        n_in = len(controls)
+        for i, motor in enumerate(self._motor):
+            v = controls[i] if i < n_in else 0.0
+            try:
+                v = float(v)
+            except (TypeError, ValueError):
+                v = math.nan
+            lo = 0.0 if motor else -1.0
+            if not math.isfinite(v):
+                v, bad = 0.0, bad + 1
+            elif v < lo:
+                v, bad = lo, bad + 1
+            elif v > 1.0:
+                v, bad = 1.0, bad + 1
+            self._ctl[i](v if (armed or motor) else 0.0)
+        self._armed_node(1.0 if armed else 0.0)
+        self.bad_actuator_values += bad
+        if not self._primed:
+            self._prime_states()
+
+    def _prime_states(self) -> None:
+        fdm = self._fdm
+        fdm.run_ic()  # dt = 0: computes the commands, leaves the states
+        for state in self._first_order_states():
+            cmd = state.replace("-pos-deg", "-cmd-deg") if state.endswith("-pos-deg") else state + "-cmd"
+            fdm[state] = fdm[cmd]
+            fdm[state + "-prev"] = fdm[cmd]
+        fdm.run_ic()
+        self._primed = True
+
+    def _first_order_states(self) -> list[str]:
+        return sorted(p[:-5] for p in self.info.properties_used if p.endswith("-prev"))
+
+    def step(self) -> None:
+        """Advance one physics step (1/physics_hz s)."""
+        self._run()
+        k = self._k = self._k + 1
+        if k >= self._next_evt:
+            self._events(k)
+
+    def _events(self, k: int) -> None:
+        if k >= self._sens.next_event:
+            self._sens.on_step(k)
+            if k % 100 == 0 and not math.isfinite(self._raw.alt_msl() + self._raw.u_air()):
+                raise FloatingPointError(f"plant state is not finite at step {k} ({self.cfg.airframe})")
+        if k >= self._wind.next_gust_step:
+            self._wind.fire_gust(self._fdm, k)
+        self._next_evt = min(self._sens.next_event, self._wind.next_gust_step)
+
+    @property
+    def truth(self) -> Truth:
+        if self._truth_k != self._k:
+            self._truth = self._make_truth()
+            self._truth_k = self._k
+        return self._truth
+
+    def _make_truth(self) -> Truth:
+        r = self._raw
+        lat, lon, alt, vn, ve, vd = r.gps_state()
+        a = r._a
+        w = r._w
+        gx, gy, gz = (f() for f in r._gear)
+        return Truth(self.time_us, self._frame.ned_from_geodetic(lat, lon, alt), (vn, ve, vd),
+                     euler_to_q(*r.euler()), (w[0](), w[1](), w[2]()),
+                     (a[0]() * FT, a[1]() * FT, a[2]() * FT), lat, lon, alt, r._vt() * FT,
+                     (gx * gx + gy * gy + gz * gz) > 1e-12)
+
+    @property
+    def sensors(self) -> SensorSample:
+        """Latest sensor sample; fields_updated bits and gps are those of THIS step."""
+        if self._sample_k != self._k:
+            self._sample = self._sens.sample(self._k, self.time_us)
+            self._sample_k = self._k
+        return self._sample
+
+    def pop_sensors(self) -> SensorSample:
+        """Latest sample with the bits (and newest GPS fix) of everything updated since the
+        previous ``pop_sensors`` call: for readers that do not look at every step."""
+        s = self._sens.sample(self._k, self.time_us, since_k=self._last_pop)
+        self._last_pop = self._k
+        return s
+
+    @property
+    def latest_gps(self) -> GpsFix | None:
+        return self._sens.gps_latest
+
+    @property
+    def gps_count(self) -> int:
+        return self._sens.gps_count
+
+    def actuator_state(self) -> dict[str, float]:
+        """Current motor speeds (rpm) and surface deflections (deg), by JSBSim property."""
+        return {p: self._fdm[p] for p in self._first_order_states()}
+
+    def reset(self) -> None:
+        """Back to the initial state with the same seed (an identical run follows)."""
+        self._fdm.reset_to_initial_conditions(0)  # also restores the XML defaults of params/*
+        self.trim = None
+        self._setup()
+
+    def close(self) -> None:
+        self._fdm = None
+        if self._tmp is not None:
+            self._tmp.cleanup()
+            self._tmp = None
