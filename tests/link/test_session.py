@@ -1,0 +1,288 @@
+"""The session against a PX4-like MAVLink peer over real loopback UDP: connect, streams, commands, offboard."""
+
+import socket
+import time
+
+import pytest
+from pymavlink import mavutil
+from pymavlink.dialects.v20 import common as mavlink
+
+from unicontrol_offboard.link import (
+    CommandDenied,
+    CommandTimeout,
+    ConfirmationTimeout,
+    Session,
+    StreamError,
+    VehicleTimeout,
+)
+
+from .conftest import TEST_RATE_HZ, vehicle_pair
+from .fake_vehicle import FakeVehicle, UdpIO
+
+ODOMETRY, ATT_Q, LPN = 331, 31, 32
+STREAMS_100HZ = {ODOMETRY: TEST_RATE_HZ, ATT_Q: TEST_RATE_HZ, LPN: TEST_RATE_HZ}
+ROTATED = dict(p=(10.0, 20.0, -5.0), v_ned=(1.0, 2.0, 3.0), v_body=(2.0, 3.0, 1.0), q=(0.5, 0.5, 0.5, 0.5),
+               omega=(0.1, -0.2, 0.3))  # yaw 90° then roll 90°: see test_state.py for the hand derivation
+
+
+def until(predicate, timeout_s=3.0):
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.01)
+    return predicate()
+
+
+def test_connect_locks_and_sends_our_heartbeat(connected):
+    session, vehicle = connected
+    session.pump(0.05)  # the session is single-threaded: its timers run when it is pumped
+    assert (session.vehicle.system_id, session.vehicle.component_id) == (1, 1)
+    assert session.vehicle.mode == "POSCTL" and not session.vehicle.armed
+    assert until(lambda: vehicle.received_of("HEARTBEAT"))
+    hb = vehicle.received_of("HEARTBEAT")[0]
+    assert (hb.type, hb.autopilot) == (mavlink.MAV_TYPE_ONBOARD_CONTROLLER, mavlink.MAV_AUTOPILOT_INVALID)
+    assert (hb.get_srcSystem(), hb.get_srcComponent()) == (245, mavlink.MAV_COMP_ID_ONBOARD_COMPUTER)
+
+
+def test_heartbeat_timeout_names_the_url():
+    session = Session.open("udp://127.0.0.1:0")
+    port = session.transport.local_address[1]
+    gcs = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)  # a ground station is not a vehicle
+    gcs_mav = mavlink.MAVLink(None, 255, 190)
+    gcs.sendto(mavlink.MAVLink_heartbeat_message(mavlink.MAV_TYPE_GCS, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, 4, 3)
+               .pack(gcs_mav), ("127.0.0.1", port))
+    with pytest.raises(VehicleTimeout) as err:
+        session.connect(timeout_s=0.3)
+    assert f"127.0.0.1:{port}" in str(err.value) and "udp://127.0.0.1:0" in str(err.value)
+    assert session.stats.foreign_frames == 1
+    session.close()
+    gcs.close()
+
+
+def test_other_systems_are_ignored():
+    with vehicle_pair(default_rates=STREAMS_100HZ) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        other_state = dict(ROTATED, p=(99.0, 99.0, 99.0))
+        port = session.transport.local_address[1]
+        with FakeVehicle(UdpIO(("127.0.0.1", port)), system_id=2, default_rates={ODOMETRY: 100.0},
+                         state=other_state):
+            assert until(lambda: session.pump(0.01) or session.stats.foreign_frames > 20)
+            seen = set()
+            for _ in range(20):
+                ev = session.wait_state(1.0)
+                seen.add(ev.state.p_i)
+        assert seen == {(1.0, 2.0, -3.0)}
+        assert session.vehicle.system_id == 1
+
+
+def test_request_streams_measures_rates(connected):
+    session, vehicle = connected
+    report = session.request_streams(TEST_RATE_HZ, check_s=0.4)
+    assert vehicle.intervals[ODOMETRY] == pytest.approx(0.01)
+    assert vehicle.intervals[mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE] == pytest.approx(0.5)
+    for name in ("ODOMETRY", "ATTITUDE_QUATERNION", "LOCAL_POSITION_NED"):
+        assert report["streams"][name]["count"] >= 3
+        assert report["streams"][name]["rate_hz"] > 0.5 * TEST_RATE_HZ
+    assert report["driver"] == "odometry" and session.state_driver == "odometry"
+
+
+def test_missing_streams_raise_stream_error():
+    with vehicle_pair(behaviour={mavlink.MAV_CMD_SET_MESSAGE_INTERVAL: "unsupported"}) as (session, _):
+        session.connect(timeout_s=5.0)
+        with pytest.raises(StreamError) as err:
+            session.request_streams(TEST_RATE_HZ, check_s=0.2)
+        msg = str(err.value)
+        assert "ODOMETRY 0 msgs" in msg and "MAV_RESULT_UNSUPPORTED" in msg
+        assert err.value.report["refused"]
+
+
+def test_attitude_fallback_when_odometry_is_refused():
+    with vehicle_pair(refuse_streams={ODOMETRY}, state=ROTATED) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        report = session.request_streams(TEST_RATE_HZ, check_s=0.3)
+        assert report["driver"] == "attitude" and "ODOMETRY" in report["refused"]
+        ev = session.wait_state(1.0)
+        assert ev.source == "ATTITUDE_QUATERNION"
+        assert ev.state.v_b == pytest.approx((2.0, 3.0, 1.0), abs=1e-6)
+
+
+@pytest.mark.parametrize("child", [mavlink.MAV_FRAME_BODY_FRD, mavlink.MAV_FRAME_LOCAL_NED])
+def test_odometry_child_frame_end_to_end(child):
+    with vehicle_pair(child_frame_id=child, state=ROTATED, default_rates={ODOMETRY: 100.0}) as (session, _):
+        session.connect(timeout_s=5.0)
+        ev = session.wait_state(2.0)
+        assert ev.source == "ODOMETRY"
+        assert ev.state.v_b == pytest.approx((2.0, 3.0, 1.0), abs=1e-6)
+        assert ev.state.q == pytest.approx((0.5, 0.5, 0.5, 0.5))
+        assert ev.state.omega_b == pytest.approx((0.1, -0.2, 0.3))
+
+
+def test_command_denied_is_typed():
+    with vehicle_pair(behaviour={400: "deny"}) as (session, _):
+        session.connect(timeout_s=5.0)
+        with pytest.raises(CommandDenied) as err:
+            session.arm()
+        assert err.value.command == 400 and err.value.result == mavlink.MAV_RESULT_DENIED
+        assert err.value.result_name == "MAV_RESULT_DENIED"
+        assert "MAV_CMD_COMPONENT_ARM_DISARM" in str(err.value)
+
+
+def test_silent_vehicle_gives_command_timeout_after_retries():
+    with vehicle_pair(behaviour={400: "silent"}) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        with pytest.raises(CommandTimeout) as err:
+            session.arm(timeout_s=0.1, retries=2)
+        assert err.value.attempts == 3
+        assert until(lambda: len(vehicle.commands) >= 3)
+        assert [c for c in vehicle.commands if c[0] == 400] == [(400, 0), (400, 1), (400, 2)]
+
+
+def test_lost_command_is_retransmitted_with_confirmation():
+    with vehicle_pair(behaviour={400: "drop_first"}) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        session.arm(timeout_s=0.2)
+        assert session.vehicle.armed
+        assert [c for c in vehicle.commands if c[0] == 400] == [(400, 0), (400, 1)]
+        assert session.stats.command_retries == 1
+
+
+def test_in_progress_waits_without_resending():
+    with vehicle_pair(behaviour={mavlink.MAV_CMD_SET_MESSAGE_INTERVAL: "in_progress"}) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        session.set_message_interval(ODOMETRY, 50.0, timeout_s=0.05)  # IN_PROGRESS after ~0 s, ACCEPTED at 0.2 s
+        assert vehicle.intervals[ODOMETRY] == pytest.approx(0.02)
+        assert vehicle.commands == [(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, 0)]
+
+
+def test_full_offboard_life_cycle(tmp_path):
+    tlog = tmp_path / "flight.tlog"
+    with vehicle_pair(session_kwargs=dict(tlog=str(tlog))) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        session.request_streams(TEST_RATE_HZ, check_s=0.3)
+        session.hold_setpoint([0.0] * 4)
+        session.arm()
+        session.start_offboard([0.1] * 4, prestream_s=0.2)
+        assert session.vehicle.mode == "OFFBOARD" and session.vehicle.armed
+        session.hold_setpoint(None)
+        for _ in range(20):
+            ev = session.wait_state(1.0)
+            sent_ns = session.send_actuators([0.5, 0.5, 0.5, 0.5])
+            assert sent_ns > ev.arrival_ns
+        session.close()  # leave offboard -> AUTO.LOITER, landed -> disarm
+        assert session.close_errors == []
+        assert vehicle.custom_mode == (4 << 16) | (3 << 24) and not vehicle.armed
+        # setpoints were streaming before OFFBOARD was requested
+        with vehicle.lock:
+            kinds = [m.get_type() if m.get_type() != "COMMAND_LONG" else m.command for m in vehicle.received]
+        first_mode = kinds.index(mavlink.MAV_CMD_DO_SET_MODE)
+        assert kinds[:first_mode].count("SET_ACTUATOR_CONTROL_TARGET") >= 3
+    log = mavutil.mavlink_connection(str(tlog))
+    types = []
+    while (m := log.recv_match()) is not None:
+        types.append(m.get_type())
+    assert types.count("SET_ACTUATOR_CONTROL_TARGET") >= 20 and "ODOMETRY" in types and "COMMAND_ACK" in types
+
+
+def test_mode_not_shown_in_heartbeat_raises_confirmation_timeout():
+    with vehicle_pair(apply_modes=False) as (session, _):
+        session.connect(timeout_s=5.0)
+        with pytest.raises(ConfirmationTimeout, match="mode OFFBOARD was accepted"):
+            session.start_offboard([0.0] * 4, prestream_s=0.05, confirm_timeout_s=0.3)
+
+
+def test_close_in_air_leaves_offboard_but_stays_armed():
+    with vehicle_pair(landed_state=mavlink.MAV_LANDED_STATE_IN_AIR,
+                      default_rates={mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE: 20.0}) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        session.arm()
+        session.start_offboard([0.0] * 4, prestream_s=0.05)
+        assert until(lambda: session.pump(0.01) or session.vehicle.landed_state == 2)
+        session.close()
+        assert vehicle.armed and (vehicle.custom_mode >> 16) & 0xFF == 4
+
+
+def test_close_disarm_flag_forces_disarm():
+    with vehicle_pair(landed_state=mavlink.MAV_LANDED_STATE_IN_AIR) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        session.arm()
+        session.close(disarm=True)
+        assert not vehicle.armed
+
+
+def test_actuator_message_contents():
+    with vehicle_pair(default_rates={ODOMETRY: 50.0},
+                      session_kwargs=dict(safe_controls=(-1.0,) * 8)) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        ev = session.wait_state(2.0)
+        session.send_actuators([0.5, float("nan"), 2.0, -0.25])
+        assert until(lambda: vehicle.received_of("SET_ACTUATOR_CONTROL_TARGET"))
+        m = vehicle.received_of("SET_ACTUATOR_CONTROL_TARGET")[0]
+        assert list(m.controls) == [0.5, -1.0, 1.0, -0.25, 0.0, 0.0, 0.0, 0.0]
+        assert (m.group_mlx, m.target_system, m.target_component) == (0, 1, 1)
+        assert m.time_usec == ev.time_us
+        assert session.stats.controls_nonfinite == 1 and session.stats.controls_clipped == 1
+        with pytest.raises(ValueError):
+            session.send_actuators([0.0] * 9)
+
+
+def test_bad_frames_on_the_wire_are_counted_and_dropped():
+    with vehicle_pair(default_rates={ODOMETRY: 50.0}) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        good = vehicle.frame(vehicle.odometry())
+        bad_crc = bytearray(good)
+        bad_crc[-2] ^= 0x55
+        unknown = bytearray(vehicle.frame(vehicle.heartbeat()))
+        unknown[7:10] = b"\x34\x12\x00"
+        vehicle.send_raw(bytes(bad_crc))
+        vehicle.send_raw(good[:30])  # truncated datagram
+        vehicle.send_raw(b"\x00noise\x01")
+        vehicle.send_raw(bytes(unknown))
+        vehicle.send_raw(good)
+        assert until(lambda: session.pump(0.01) or session.stats.unknown_ids >= 1)
+        assert session.stats.bad_frames >= 3 and session.stats.crc_errors >= 1
+        assert session.stats.truncated_frames >= 1 and session.stats.junk_bytes >= 7
+        assert session.wait_state(1.0) is not None  # still working
+
+
+def test_wait_state_times_out_with_none(connected):
+    session, _ = connected
+    assert session.wait_state(0.1) is None
+
+
+def test_keyboard_interrupt_still_leaves_offboard_and_closes_tlog(tmp_path):
+    tlog = tmp_path / "k.tlog"
+    session = Session.open("udp://127.0.0.1:0", tlog=str(tlog))
+    vehicle = FakeVehicle(UdpIO(("127.0.0.1", session.transport.local_address[1]))).start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with session:
+                session.connect(timeout_s=5.0)
+                session.arm()
+                session.start_offboard([0.0] * 4, prestream_s=0.05)
+                raise KeyboardInterrupt
+        assert session.closed and session.transport.closed
+        assert (vehicle.custom_mode >> 16) & 0xFF == 4  # left OFFBOARD for AUTO.LOITER
+        log = mavutil.mavlink_connection(str(tlog))
+        n_modes = 0
+        while (m := log.recv_match(type="COMMAND_LONG")) is not None:
+            n_modes += m.command == mavlink.MAV_CMD_DO_SET_MODE
+        assert n_modes >= 2  # OFFBOARD, then AUTO.LOITER, both in the flushed log
+    finally:
+        vehicle.stop()
+
+
+def test_keepalive_thread_keeps_heartbeat_and_setpoints():
+    with vehicle_pair(session_kwargs=dict(heartbeat_period_s=0.1)) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        _keepalive(session, vehicle)
+
+
+def _keepalive(session, vehicle):
+    session.hold_setpoint([0.2] * 4, rate_hz=20.0)
+    n0 = len(vehicle.received_of("SET_ACTUATOR_CONTROL_TARGET"))
+    h0 = len(vehicle.received_of("HEARTBEAT"))
+    with session.keepalive():
+        time.sleep(0.5)  # the caller blocks (a prompt, say): the helper thread keeps the link alive
+    assert until(lambda: len(vehicle.received_of("SET_ACTUATOR_CONTROL_TARGET")) - n0 >= 2)
+    assert len(vehicle.received_of("HEARTBEAT")) - h0 >= 2

@@ -1,0 +1,201 @@
+"""The protocol procedures of :class:`~.session.Session`: connect, commands, streams, arming, offboard.
+
+Commands follow the MAVLink command protocol as MAVSDK's ``MavlinkCommandSender`` does: send COMMAND_LONG,
+wait ``timeout_s`` (MAVSDK: ``DEFAULT_TIMEOUT_S = 0.5``) for the COMMAND_ACK of that command, on silence
+resend with ``confirmation`` incremented (MAVSDK: ``DEFAULT_RETRIES = 3``); ``MAV_RESULT_IN_PROGRESS``
+extends the wait without resending; any result other than ACCEPTED raises :class:`CommandDenied`.
+
+Mode and arming changes are confirmed from the vehicle's HEARTBEAT, not from the ACK alone.
+
+Leaving offboard goes to PX4 **AUTO.LOITER** ("Hold": main mode 4, sub mode 3). POSCTL would be the other
+choice, but PX4 refuses or fails-safe out of POSCTL without RC sticks, which an offboard-only setup does not
+have; Hold needs no pilot, holds position on a multicopter and loiters on a fixed-wing.
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Iterable, Sequence
+
+from pymavlink.dialects.v20 import common as mavlink
+
+from . import px4
+from .errors import CommandDenied, CommandTimeout, ConfirmationTimeout, LinkError, StreamError, VehicleTimeout
+from .state import MSG_ATTITUDE_QUATERNION, MSG_LOCAL_POSITION_NED, MSG_ODOMETRY
+
+FORCE_MAGIC = 21196  # MAV_CMD_COMPONENT_ARM_DISARM param2: force arming/disarming
+STATE_STREAMS = (MSG_ODOMETRY, MSG_ATTITUDE_QUATERNION, MSG_LOCAL_POSITION_NED)
+MSG_HIGHRES_IMU = mavlink.MAVLINK_MSG_ID_HIGHRES_IMU
+MSG_EXTENDED_SYS_STATE = mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE
+
+
+def msg_name(msg_id: int) -> str:
+    cls = mavlink.mavlink_map.get(msg_id)
+    return cls.msgname if cls is not None else str(msg_id)
+
+
+class Procedures:
+    """Mixin of :class:`Session`; relies on its ``pump``, ``_wait_for``, ``send_message``, ``vehicle``."""
+
+    # ------------------------------------------------------------------ connect
+
+    def connect(self, timeout_s: float = 10.0):
+        """Wait for an autopilot's HEARTBEAT and lock onto its system/component (others are ignored from then
+        on). Raises :class:`VehicleTimeout` naming the URL."""
+        if not self._wait_for(lambda: self.vehicle.heartbeats > 0, timeout_s):
+            n = self.stats.foreign_frames
+            heard = f"{n} frames from non-autopilot systems" if n else "no MAVLink frame received"
+            raise VehicleTimeout(self.url, timeout_s, f"{self.transport.describe()}; {heard}")
+        return self.vehicle
+
+    def _require_vehicle(self) -> None:
+        if not self.vehicle.locked:
+            raise LinkError(f"{self.url}: not connected to a vehicle yet (call connect())")
+
+    # ------------------------------------------------------------------ commands
+
+    def command(self, command: int, *params: float, timeout_s: float = 0.5, retries: int = 3,
+                in_progress_timeout_s: float = 3.0):
+        """COMMAND_LONG with up to 7 params; returns the ACCEPTED COMMAND_ACK (see module docstring)."""
+        self._require_vehicle()
+        if len(params) > 7:
+            raise ValueError("COMMAND_LONG has 7 parameters")
+        p = [float(x) for x in params] + [0.0] * (7 - len(params))
+        v = self.vehicle
+        self._acks.pop(command, None)
+        self.stats.commands += 1
+        for attempt in range(retries + 1):
+            if attempt:
+                self.stats.command_retries += 1
+            self.send_message(mavlink.MAVLink_command_long_message(
+                v.system_id, v.component_id, command, min(attempt, 255), *p))
+            wait, in_progress = timeout_s, False
+            while self._wait_for(lambda: command in self._acks, wait):
+                ack = self._acks.pop(command)
+                if ack.result == mavlink.MAV_RESULT_ACCEPTED:
+                    return ack
+                if ack.result != mavlink.MAV_RESULT_IN_PROGRESS:
+                    raise CommandDenied(command, ack.result, ack.progress, ack.result_param2)
+                wait, in_progress = in_progress_timeout_s, True
+            if in_progress:
+                raise CommandTimeout(command, attempt + 1, in_progress_timeout_s)
+        raise CommandTimeout(command, retries + 1, timeout_s)
+
+    def _confirm(self, predicate, timeout_s: float, what: str) -> None:
+        if not self._wait_for(predicate, timeout_s):
+            raise ConfirmationTimeout(
+                f"{self.url}: {what} was accepted, but after {timeout_s:g} s the HEARTBEAT still says "
+                f"{self.vehicle}")
+
+    # ------------------------------------------------------------------ streams
+
+    def set_message_interval(self, msg_id: int, rate_hz: float, **command_options) -> None:
+        """MAV_CMD_SET_MESSAGE_INTERVAL (511): param1 message id, param2 interval in µs (-1 disables)."""
+        interval_us = -1.0 if rate_hz <= 0.0 else 1e6 / rate_hz
+        self.command(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, msg_id, interval_us, **command_options)
+
+    def measure_streams(self, msg_ids: Iterable[int], window_s: float) -> dict:
+        """Count the listed messages for ``window_s``; rate from the messages' own timestamps (so it is the
+        vehicle-clock rate also when a lockstep simulation runs faster or slower than real time)."""
+        self._monitor = {mid: [] for mid in msg_ids}
+        try:
+            self._wait_for(lambda: False, window_s)
+        finally:
+            samples, self._monitor = self._monitor, None
+        report = {}
+        for mid, rows in samples.items():
+            n = len(rows)
+            span = rows[-1][0] - rows[0][0] if n > 1 else 0.0
+            hz = (n - 1) / span if span > 0.0 else (n / window_s if window_s > 0 else 0.0)
+            report[msg_name(mid)] = {"count": n, "rate_hz": hz, "wall_rate_hz": n / window_s if window_s else 0.0}
+        return report
+
+    def request_streams(self, rate_hz: float = 200.0, *, imu: bool = False, check_s: float = 1.0,
+                        min_fraction: float = 0.5, landed_state_hz: float = 2.0, **command_options) -> dict:
+        """Ask for ODOMETRY, ATTITUDE_QUATERNION, LOCAL_POSITION_NED (and HIGHRES_IMU if ``imu``) at
+        ``rate_hz`` and EXTENDED_SYS_STATE at ``landed_state_hz`` (optional), then check for ``check_s`` that
+        they arrive at ≥ ``min_fraction`` of the rate. A state needs ODOMETRY, or ATTITUDE_QUATERNION with
+        LOCAL_POSITION_NED; the state driver is set from what arrived. Raises :class:`StreamError`."""
+        required = list(STATE_STREAMS) + ([MSG_HIGHRES_IMU] if imu else [])
+        refused: dict[int, str] = {}
+        for mid in required:
+            try:
+                self.set_message_interval(mid, rate_hz, **command_options)
+            except (CommandDenied, CommandTimeout) as exc:
+                refused[mid] = str(exc)
+        if landed_state_hz > 0.0:
+            try:
+                self.set_message_interval(MSG_EXTENDED_SYS_STATE, landed_state_hz, **command_options)
+            except (CommandDenied, CommandTimeout):
+                pass
+        report = {"requested_hz": rate_hz, "refused": {msg_name(k): v for k, v in refused.items()}}
+        if check_s <= 0.0:
+            return report
+        measured = self.measure_streams(required, check_s)
+        report["streams"] = measured
+
+        def ok(mid: int) -> bool:
+            m = measured[msg_name(mid)]
+            return m["count"] >= 3 and m["rate_hz"] >= min_fraction * rate_hz
+
+        odometry = ok(MSG_ODOMETRY)
+        attitude = ok(MSG_ATTITUDE_QUATERNION) and ok(MSG_LOCAL_POSITION_NED)
+        missing = [mid for mid in required if not ok(mid)]
+        if not (odometry or attitude) or (imu and not ok(MSG_HIGHRES_IMU)):
+            rows = ", ".join(
+                f"{msg_name(mid)} {measured[msg_name(mid)]['count']} msgs at {measured[msg_name(mid)]['rate_hz']:.0f} Hz"
+                + (f" [{refused[mid]}]" if mid in refused else "") for mid in missing)
+            raise StreamError(
+                f"{self.url}: state streams below {min_fraction:.0%} of {rate_hz:g} Hz in {check_s:g} s: {rows}; "
+                "a state needs ODOMETRY, or ATTITUDE_QUATERNION and LOCAL_POSITION_NED", report)
+        if self._assembler.source == "auto":
+            self._assembler.driver = "odometry" if odometry else "attitude"
+        report["driver"] = self._assembler.driver
+        return report
+
+    # ------------------------------------------------------------------ arming and modes
+
+    def arm(self, *, force: bool = False, confirm_timeout_s: float = 3.0, **command_options) -> None:
+        """MAV_CMD_COMPONENT_ARM_DISARM (400) param1 = 1, confirmed by the HEARTBEAT's armed flag."""
+        self.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1, FORCE_MAGIC if force else 0, **command_options)
+        self._confirm(lambda: self.vehicle.armed, confirm_timeout_s, "arming")
+
+    def disarm(self, *, force: bool = False, confirm_timeout_s: float = 3.0, **command_options) -> None:
+        self.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 0, FORCE_MAGIC if force else 0, **command_options)
+        self._confirm(lambda: not self.vehicle.armed, confirm_timeout_s, "disarming")
+
+    def set_mode(self, main: int, sub: int = 0, *, confirm_timeout_s: float = 3.0, **command_options) -> None:
+        """MAV_CMD_DO_SET_MODE (176): param1 CUSTOM_MODE_ENABLED, param2 PX4 main mode, param3 sub mode;
+        confirmed when the HEARTBEAT's ``custom_mode`` shows it."""
+        self.command(mavlink.MAV_CMD_DO_SET_MODE, mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, main, sub,
+                     **command_options)
+        v = self.vehicle
+        self._confirm(lambda: v.main_mode == main and (sub == 0 or v.sub_mode == sub), confirm_timeout_s,
+                      f"mode {px4.mode_name(main, sub)}")
+
+    def start_offboard(self, controls: Sequence[float], *, prestream_s: float = 0.5, rate_hz: float = 20.0,
+                       **mode_options) -> None:
+        """Stream ``controls`` for ``prestream_s`` (PX4 only enters OFFBOARD with a live setpoint stream),
+        then switch to OFFBOARD (main mode 6) and confirm it. The setpoint stays held: call
+        ``hold_setpoint(None)`` once the control loop sends its own."""
+        self._require_vehicle()
+        self.stream_setpoints(controls, prestream_s, rate_hz)
+        self._offboard_by_us = True
+        self.set_mode(px4.MAIN_OFFBOARD, 0, **mode_options)
+
+    def leave_offboard(self, main: int = px4.MAIN_AUTO, sub: int = px4.SUB_AUTO_LOITER, **mode_options) -> None:
+        """Switch from OFFBOARD to AUTO.LOITER (Hold) unless the vehicle already left OFFBOARD."""
+        if self.vehicle.main_mode == px4.MAIN_OFFBOARD:
+            self.set_mode(main, sub, **mode_options)
+        self._offboard_by_us = False
+        self.hold_setpoint(None)
+
+    def wait_heartbeat(self, timeout_s: float = 3.0) -> bool:
+        """Pump until the next vehicle HEARTBEAT (True) or timeout (False)."""
+        n = self.vehicle.heartbeats
+        return self._wait_for(lambda: self.vehicle.heartbeats > n, timeout_s)
+
+    def pump_for(self, duration_s: float) -> None:
+        """Keep the link alive (timers, held setpoint) for ``duration_s``."""
+        end = time.monotonic() + duration_s
+        self._wait_for(lambda: time.monotonic() >= end, duration_s)

@@ -1,0 +1,397 @@
+"""The MAVLink session: one object that speaks the protocol over any :mod:`transport`.
+
+Single-threaded and event-driven: every blocking call (``connect``, ``wait_state``, commands, confirmations)
+runs :meth:`Session.pump`, which reads the transport, decodes frames, locks onto the vehicle, tracks its
+HEARTBEAT, collects COMMAND_ACKs, assembles states and runs the timers (our HEARTBEAT at 1 Hz; the held
+actuator setpoint, re-sent when nothing was sent for one period). No thread touches the socket while the
+control loop runs, so the loop's latency is one read, one decode and one send. For code that blocks
+elsewhere (a confirmation prompt), ``with session.keepalive():`` runs the timers from a helper thread.
+
+Typical use (the runner)::
+
+    with Session.open("udp://:14540", tlog="flight.tlog") as link:
+        link.connect(timeout_s=10)                  # HEARTBEAT, lock onto the autopilot
+        link.request_streams(rate_hz=200)           # SET_MESSAGE_INTERVAL + rate check
+        link.hold_setpoint(idle)                    # setpoint stream before offboard
+        link.arm()
+        link.start_offboard(idle)                   # DO_SET_MODE OFFBOARD, confirmed by HEARTBEAT
+        link.hold_setpoint(None)                    # from now on the loop's own sends are the stream
+        while flying:
+            ev = link.wait_state(timeout_s=0.1)     # None: stream gap -> failsafe
+            u = controller_and_allocation(ev.state)
+            sent_ns = link.send_actuators(u)        # latency = sent_ns - ev.arrival_ns
+    # close(): leave offboard (AUTO.LOITER), disarm if landed, close the tlog — also on exceptions/Ctrl-C
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import threading
+import time
+from dataclasses import dataclass
+from typing import Callable, Sequence
+
+from pymavlink.dialects.v20 import common as mavlink
+
+from ..control.types import State
+from .errors import LinkError
+from .framing import FrameParser, LinkStats
+from .procedures import Procedures
+from .px4 import VehicleStatus
+from .state import StateAssembler
+from .tlog import TlogWriter
+from .transport import Transport, open_transport
+from .url import LinkUrl, parse_url
+
+DEFAULT_SYSTEM_ID = 245  # an offboard computer's own system id (not the vehicle's 1, not a GCS's 255)
+DEFAULT_COMPONENT_ID = mavlink.MAV_COMP_ID_ONBOARD_COMPUTER  # 191
+N_CONTROLS = 8
+_MAX_DRAIN_READS = 64
+
+
+@dataclass(frozen=True, slots=True)
+class StateEvent:
+    """A completed state, when its bytes arrived (``time.perf_counter_ns``) and which message completed it."""
+
+    state: State
+    arrival_ns: int
+    source: str  # "ODOMETRY" or "ATTITUDE_QUATERNION"
+    seq: int
+    time_us: int  # the message's own timestamp in µs (vehicle clock)
+
+
+class Session(Procedures):
+    """MAVLink 2 session with one vehicle. See the module docstring for the life cycle."""
+
+    def __init__(self, transport: Transport, *, system_id: int = DEFAULT_SYSTEM_ID,
+                 component_id: int = DEFAULT_COMPONENT_ID, tlog=None, target_system: int | None = None,
+                 state_source: str = "auto", heartbeat_period_s: float = 1.0, latest_only: bool = True,
+                 safe_controls: Sequence[float] | None = None):
+        self.transport = transport
+        self.url = transport.url.text
+        self.stats = LinkStats()
+        self.vehicle = VehicleStatus()
+        self.target_system = target_system
+        self.heartbeat_period_s = heartbeat_period_s
+        self.latest_only = latest_only
+        self.safe_controls = tuple(safe_controls) if safe_controls is not None else (0.0,) * N_CONTROLS
+        if len(self.safe_controls) != N_CONTROLS or not all(math.isfinite(c) for c in self.safe_controls):
+            raise ValueError(f"safe_controls must be {N_CONTROLS} finite values")
+        self._mav = mavlink.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
+        self._mav.robust_parsing = True
+        self._parser = FrameParser(self._mav, self.stats)
+        self._assembler = StateAssembler(state_source)
+        self._tlog = TlogWriter(tlog) if isinstance(tlog, (str, bytes)) or hasattr(tlog, "__fspath__") else tlog
+        self._write_lock = threading.Lock()
+        self._timer_lock = threading.Lock()
+        self._pending: StateEvent | None = None
+        self.latest: StateEvent | None = None
+        self._acks: dict[int, object] = {}
+        self._monitor: dict[int, list] | None = None
+        self._hold: tuple | None = None
+        self._hold_period_s = 0.05
+        self._last_actuator_s = 0.0
+        self._next_heartbeat_s = 0.0  # send the first one at once: a listening peer learns our address
+        self._next_flush_s = time.monotonic() + 1.0
+        self._t0 = time.monotonic()
+        self._offboard_by_us = False
+        self._closed = False
+        self.close_errors: list[BaseException] = []
+
+    @classmethod
+    def open(cls, url: str | LinkUrl, *, transport_options: dict | None = None, **kwargs) -> "Session":
+        """Parse ``url``, open its transport and wrap it in a session (``kwargs`` go to ``__init__``)."""
+        parsed = parse_url(url) if isinstance(url, str) else url
+        return cls(open_transport(parsed, **(transport_options or {})), **kwargs)
+
+    @property
+    def system_id(self) -> int:
+        return self._mav.srcSystem
+
+    @property
+    def component_id(self) -> int:
+        return self._mav.srcComponent
+
+    @property
+    def state_driver(self) -> str | None:
+        """Which message completes states: ``"odometry"``, ``"attitude"`` or None (not decided yet)."""
+        return self._assembler.driver
+
+    # ------------------------------------------------------------------ receiving
+
+    def pump(self, timeout_s: float = 0.0) -> None:
+        """Read once (waiting up to ``timeout_s``, cut short by the next timer), process, run timers."""
+        now = time.monotonic()
+        self._timers(now)
+        wait = min(timeout_s, max(0.0, self._next_timer_s() - now))
+        data = self.transport.read(wait)
+        if data:
+            self._receive(data, time.perf_counter_ns())
+        self._timers(time.monotonic())
+
+    def _receive(self, data: bytes, arrival_ns: int) -> None:
+        self.stats.bytes_in += len(data)
+        frames = self._parser.feed(data, self.transport.datagram)
+        if self._tlog is not None and frames:
+            with self._write_lock:
+                for _, frame in frames:
+                    self._tlog.write(frame)
+                self.stats.tlog_frames += len(frames)
+        for msg, _ in frames:
+            self._dispatch(msg, arrival_ns)
+
+    def _dispatch(self, msg, arrival_ns: int) -> None:
+        v = self.vehicle
+        src_sys, src_comp = msg.get_srcSystem(), msg.get_srcComponent()
+        mid = msg.id
+        if v.system_id is None:
+            if not self._lock_candidate(msg, src_sys):
+                self.stats.foreign_frames += 1
+                return
+            v.system_id, v.component_id = src_sys, src_comp
+            self.transport.pin_peer()
+            self._next_heartbeat_s = 0.0  # introduce ourselves at once (a listening side had no peer before)
+        elif src_sys != v.system_id or src_comp != v.component_id:
+            self.stats.foreign_frames += 1
+            return
+        if mid == mavlink.MAVLINK_MSG_ID_HEARTBEAT:
+            v.mav_type, v.autopilot, v.base_mode = msg.type, msg.autopilot, msg.base_mode
+            v.custom_mode, v.system_status = msg.custom_mode, msg.system_status
+            v.heartbeats += 1
+            v.last_heartbeat_s = time.monotonic()
+            self.stats.heartbeats_in += 1
+            return
+        if mid == mavlink.MAVLINK_MSG_ID_COMMAND_ACK:
+            if msg.target_system in (0, self.system_id):
+                self._acks[msg.command] = msg
+            return
+        if mid == mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE:
+            v.landed_state = msg.landed_state
+            return
+        if self._monitor is not None and mid in self._monitor:
+            t = getattr(msg, "time_usec", None)
+            self._monitor[mid].append((t * 1e-6 if t is not None else msg.time_boot_ms * 1e-3, time.monotonic()))
+        state = self._assembler.feed(msg)
+        a = self._assembler
+        self.stats.odometry_frame_unsupported = a.unsupported_frames
+        if state is None:
+            return
+        self.stats.states_nonfinite = a.nonfinite
+        self.stats.states += 1
+        if self._pending is not None:
+            self.stats.states_superseded += 1
+        ev = StateEvent(state, arrival_ns, msg.get_type(), self.stats.states,
+                        int(round(state.time_s * 1e6)))
+        self._pending = self.latest = ev
+
+    def _lock_candidate(self, msg, src_sys: int) -> bool:
+        return (msg.id == mavlink.MAVLINK_MSG_ID_HEARTBEAT
+                and msg.autopilot != mavlink.MAV_AUTOPILOT_INVALID
+                and msg.type not in (mavlink.MAV_TYPE_GCS, mavlink.MAV_TYPE_ONBOARD_CONTROLLER)
+                and (self.target_system is None or src_sys == self.target_system))
+
+    def wait_state(self, timeout_s: float) -> StateEvent | None:
+        """Block until a new state is complete (None after ``timeout_s``). With ``latest_only`` the bytes
+        already queued are read first and the newest state is returned (older ones count as superseded)."""
+        if self._pending is None:
+            deadline = time.monotonic() + timeout_s
+            while self._pending is None:
+                remaining = deadline - time.monotonic()
+                if remaining <= 0.0:
+                    return None
+                self.pump(remaining)
+        if self.latest_only:
+            read = self.transport.read
+            for _ in range(_MAX_DRAIN_READS):  # bounded: a flood must not starve the caller
+                data = read(0.0)
+                if not data:
+                    break
+                self._receive(data, time.perf_counter_ns())
+        ev, self._pending = self._pending, None
+        return ev
+
+    def poll_state(self) -> StateEvent | None:
+        """Non-blocking :meth:`wait_state`."""
+        return self.wait_state(0.0)
+
+    def _wait_for(self, predicate: Callable[[], bool], timeout_s: float) -> bool:
+        """Pump until ``predicate()`` or timeout. While a setpoint is held it answers every new state (so a
+        lockstep simulation keeps stepping during commands and confirmations)."""
+        deadline = time.monotonic() + timeout_s
+        while True:
+            if predicate():
+                return True
+            if self._pending is not None:
+                self._pending = None
+                if self._hold is not None:
+                    self._send_controls(self._hold, None)
+            remaining = deadline - time.monotonic()
+            if remaining <= 0.0:
+                return predicate()
+            self.pump(min(remaining, 0.05))
+
+    # ------------------------------------------------------------------ sending
+
+    def send_message(self, msg) -> None:
+        """Encode (MAVLink 2, our system/component id) and send one message; log it to the tlog."""
+        with self._write_lock:
+            buf = msg.pack(self._mav)
+            self.transport.write(buf)
+            if self._tlog is not None:
+                self._tlog.write(buf)
+                self.stats.tlog_frames += 1
+            self.stats.frames_out += 1
+            self.stats.bytes_out += len(buf)
+
+    def send_heartbeat(self) -> None:
+        self.send_message(mavlink.MAVLink_heartbeat_message(
+            mavlink.MAV_TYPE_ONBOARD_CONTROLLER, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, mavlink.MAV_STATE_ACTIVE, 3))
+        self.stats.heartbeats_out += 1
+
+    def send_actuators(self, controls: Sequence[float], time_usec: int | None = None, group: int = 0) -> int:
+        """SET_ACTUATOR_CONTROL_TARGET (139): ``controls`` are the normalised actuator signals in the
+        airframe's output order (≤ 8, padded with 0). NaN/inf → the safe value, out of [-1, 1] → clipped (both
+        counted). ``time_usec`` defaults to the timestamp of the latest state (vehicle clock). Returns
+        ``time.perf_counter_ns()`` right after the send, for the latency measurement."""
+        if len(controls) > N_CONTROLS:
+            raise ValueError(f"SET_ACTUATOR_CONTROL_TARGET carries {N_CONTROLS} controls, got {len(controls)}")
+        return self._send_controls(controls, time_usec, group)
+
+    def _send_controls(self, controls, time_usec, group: int = 0) -> int:
+        v = self.vehicle
+        if v.system_id is None:
+            raise LinkError(f"{self.url}: not connected to a vehicle yet (call connect())")
+        values = list(self.safe_controls)
+        st = self.stats
+        for i, c in enumerate(controls):
+            c = float(c)
+            if not math.isfinite(c):
+                st.controls_nonfinite += 1
+                continue
+            if c > 1.0 or c < -1.0:
+                st.controls_clipped += 1
+                c = 1.0 if c > 1.0 else -1.0
+            values[i] = c
+        for i in range(len(controls), N_CONTROLS):
+            values[i] = 0.0
+        if time_usec is None:
+            time_usec = self.latest.time_us if self.latest is not None else int((time.monotonic() - self._t0) * 1e6)
+        self.send_message(mavlink.MAVLink_set_actuator_control_target_message(
+            time_usec, group, v.system_id, v.component_id, values))
+        st.actuator_msgs += 1
+        self._last_actuator_s = time.monotonic()
+        return time.perf_counter_ns()
+
+    def hold_setpoint(self, controls: Sequence[float] | None, rate_hz: float = 20.0) -> None:
+        """Keep sending ``controls`` whenever nothing was sent for ``1/rate_hz`` (and on every new state inside
+        the session's own waits). ``None`` stops it. PX4 needs this stream before and while entering OFFBOARD."""
+        if controls is None:
+            self._hold = None
+            return
+        if len(controls) > N_CONTROLS:
+            raise ValueError(f"at most {N_CONTROLS} controls, got {len(controls)}")
+        if not rate_hz > 0.0:
+            raise ValueError("rate_hz must be > 0")
+        self._hold = tuple(float(c) for c in controls)
+        self._hold_period_s = 1.0 / rate_hz
+
+    def stream_setpoints(self, controls: Sequence[float], duration_s: float, rate_hz: float = 20.0) -> None:
+        """Hold ``controls`` and pump for ``duration_s`` (the hold stays on afterwards)."""
+        self.hold_setpoint(controls, rate_hz)
+        self._send_controls(self._hold, None)
+        self._wait_for(lambda: False, duration_s)
+
+    # ------------------------------------------------------------------ timers
+
+    def _next_timer_s(self) -> float:
+        t = self._next_heartbeat_s
+        if self._hold is not None and self.vehicle.system_id is not None:
+            t = min(t, self._last_actuator_s + self._hold_period_s)
+        return t
+
+    def _timers(self, now: float) -> None:
+        if not self._timer_lock.acquire(blocking=False):
+            return
+        try:
+            if now >= self._next_heartbeat_s:
+                self.send_heartbeat()
+                self._next_heartbeat_s = max(self._next_heartbeat_s + self.heartbeat_period_s, now)
+            hold = self._hold
+            if hold is not None and self.vehicle.system_id is not None and \
+                    now - self._last_actuator_s >= self._hold_period_s:
+                self._send_controls(hold, None)
+            if self._tlog is not None and now >= self._next_flush_s:
+                with self._write_lock:
+                    self._tlog.flush()
+                self._next_flush_s = now + 1.0
+        finally:
+            self._timer_lock.release()
+
+    @contextlib.contextmanager
+    def keepalive(self, period_s: float = 0.02):
+        """Run the timers (HEARTBEAT, held setpoint) from a helper thread while the caller blocks elsewhere."""
+        stop = threading.Event()
+
+        def run():
+            while not stop.wait(period_s):
+                with contextlib.suppress(LinkError, OSError):
+                    self._timers(time.monotonic())
+
+        thread = threading.Thread(target=run, name="mavlink-keepalive", daemon=True)
+        thread.start()
+        try:
+            yield self
+        finally:
+            stop.set()
+            thread.join()
+
+    # ------------------------------------------------------------------ closing
+
+    def close(self, *, disarm: bool | None = None, leave_offboard: bool = True) -> None:
+        """Leave offboard (if we entered it), disarm (``True``; ``None``: only if EXTENDED_SYS_STATE says the
+        vehicle is on the ground), then flush and close the tlog and the transport. Errors on the way are kept
+        in ``close_errors``, never raised — except a KeyboardInterrupt, re-raised after everything is closed."""
+        if self._closed:
+            return
+        interrupt: BaseException | None = None
+        try:
+            for step in (lambda: self._close_mode(leave_offboard), lambda: self._close_disarm(disarm)):
+                try:
+                    step()
+                except KeyboardInterrupt as exc:
+                    interrupt = exc
+                    self.close_errors.append(exc)
+                except Exception as exc:  # noqa: BLE001 - close is best effort, errors are reported
+                    self.close_errors.append(exc)
+        finally:
+            self._closed = True
+            self._hold = None
+            with contextlib.suppress(Exception):
+                self.transport.close()
+            if self._tlog is not None:
+                with self._write_lock, contextlib.suppress(Exception):
+                    self._tlog.close()
+        if interrupt is not None:
+            raise interrupt
+
+    def _close_mode(self, leave: bool) -> None:
+        if leave and self._offboard_by_us and not self.transport.closed and self.vehicle.locked:
+            self.leave_offboard()
+
+    def _close_disarm(self, disarm: bool | None) -> None:
+        v = self.vehicle
+        if not v.locked or self.transport.closed or not v.armed:
+            return
+        if disarm or (disarm is None and v.on_ground):
+            self.disarm()
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    def __enter__(self) -> "Session":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
