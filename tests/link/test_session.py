@@ -286,3 +286,19 @@ def _keepalive(session, vehicle):
         time.sleep(0.5)  # the caller blocks (a prompt, say): the helper thread keeps the link alive
     assert until(lambda: len(vehicle.received_of("SET_ACTUATOR_CONTROL_TARGET")) - n0 >= 2)
     assert len(vehicle.received_of("HEARTBEAT")) - h0 >= 2
+
+
+def test_control_clock_advances_one_period_per_answered_state():
+    """A lockstep simulator steps by the difference of consecutive stamps: one control period per state,
+    the same stamp for a repeated (held) setpoint."""
+    with vehicle_pair(default_rates={ODOMETRY: 100.0}, session_kwargs=dict(control_rate_hz=200.0)) as (s, v):
+        s.connect(timeout_s=5.0)
+        first = s.wait_state(2.0)
+        s.send_actuators([0.1])
+        s.send_actuators([0.1])  # a repeat answers no new state
+        s.wait_state(2.0)
+        s.send_actuators([0.2])
+        s.send_actuators([0.3], time_usec=42)  # an explicit stamp wins
+        assert until(lambda: len(v.received_of("SET_ACTUATOR_CONTROL_TARGET")) == 4)
+        stamps = [m.time_usec for m in v.received_of("SET_ACTUATOR_CONTROL_TARGET")]
+        assert stamps == [first.time_us, first.time_us, first.time_us + 5000, 42]

@@ -14,6 +14,7 @@ have; Hold needs no pilot, holds position on a multicopter and loiters on a fixe
 
 from __future__ import annotations
 
+import contextlib
 import time
 from typing import Iterable, Sequence
 
@@ -150,6 +151,8 @@ class Procedures:
                 "a state needs ODOMETRY, or ATTITUDE_QUATERNION and LOCAL_POSITION_NED", report)
         if self._assembler.source == "auto":
             self._assembler.driver = "odometry" if odometry else "attitude"
+        if self.control_period_s is None:
+            self.control_period_s = 1.0 / rate_hz  # the control clock of actuators.py
         report["driver"] = self._assembler.driver
         return report
 
@@ -173,13 +176,26 @@ class Procedures:
         self._confirm(lambda: v.main_mode == main and (sub == 0 or v.sub_mode == sub), confirm_timeout_s,
                       f"mode {px4.mode_name(main, sub)}")
 
-    def start_offboard(self, controls: Sequence[float], *, prestream_s: float = 0.5, rate_hz: float = 20.0,
-                       **mode_options) -> None:
-        """Stream ``controls`` for ``prestream_s`` (PX4 only enters OFFBOARD with a live setpoint stream),
-        then switch to OFFBOARD (main mode 6) and confirm it. The setpoint stays held: call
-        ``hold_setpoint(None)`` once the control loop sends its own."""
+    def start_offboard(self, controls: Sequence[float], *, prestream_s: float = 0.5, prestream_count: int = 10,
+                       rate_hz: float = 20.0, **mode_options) -> None:
+        """Stream ``controls`` first — at least ``prestream_count`` setpoints over ``prestream_s`` of wall or
+        vehicle time, whichever passes first (PX4 only enters OFFBOARD with a live setpoint stream; in lockstep
+        simulation the vehicle clock runs ahead) — then switch to OFFBOARD (main mode 6) and confirm it from
+        the HEARTBEAT. The setpoint stays held: call ``hold_setpoint(None)`` once the loop sends its own."""
         self._require_vehicle()
-        self.stream_setpoints(controls, prestream_s, rate_hz)
+        self.hold_setpoint(controls, rate_hz)
+        n0, wall0 = self.stats.actuator_msgs, time.monotonic()
+        veh0 = self.latest.time_us if self.latest is not None else None
+        self._send_controls(self._hold, None)
+
+        def streamed() -> bool:
+            if self.stats.actuator_msgs - n0 < prestream_count:
+                return False
+            if time.monotonic() - wall0 >= prestream_s:
+                return True
+            return veh0 is not None and self.latest.time_us - veh0 >= prestream_s * 1e6
+
+        self._wait_for(streamed, 2.0 * max(prestream_s, prestream_count / rate_hz) + 1.0)
         self._offboard_by_us = True
         self.set_mode(px4.MAIN_OFFBOARD, 0, **mode_options)
 
@@ -199,3 +215,43 @@ class Procedures:
         """Keep the link alive (timers, held setpoint) for ``duration_s``."""
         end = time.monotonic() + duration_s
         self._wait_for(lambda: time.monotonic() >= end, duration_s)
+
+    # ------------------------------------------------------------------ closing
+
+    def close(self, *, disarm: bool | None = None, leave_offboard: bool = True) -> None:
+        """Leave offboard (if we entered it), disarm (``True``; ``None``: only if EXTENDED_SYS_STATE says the
+        vehicle is on the ground), then flush and close the tlog and the transport. Errors on the way are kept
+        in ``close_errors``, never raised — except a KeyboardInterrupt, re-raised after everything is closed."""
+        if self._closed:
+            return
+        interrupt: BaseException | None = None
+        try:
+            for step in (lambda: self._close_mode(leave_offboard), lambda: self._close_disarm(disarm)):
+                try:
+                    step()
+                except KeyboardInterrupt as exc:
+                    interrupt = exc
+                    self.close_errors.append(exc)
+                except Exception as exc:  # noqa: BLE001 - close is best effort, errors are reported
+                    self.close_errors.append(exc)
+        finally:
+            self._closed = True
+            self._hold = None
+            with contextlib.suppress(Exception):
+                self.transport.close()
+            if self._tlog is not None:
+                with self._write_lock, contextlib.suppress(Exception):
+                    self._tlog.close()
+        if interrupt is not None:
+            raise interrupt
+
+    def _close_mode(self, leave: bool) -> None:
+        if leave and self._offboard_by_us and not self.transport.closed and self.vehicle.locked:
+            self.leave_offboard()
+
+    def _close_disarm(self, disarm: bool | None) -> None:
+        v = self.vehicle
+        if not v.locked or self.transport.closed or not v.armed:
+            return
+        if disarm or (disarm is None and v.on_ground):
+            self.disarm()

@@ -35,6 +35,7 @@ from typing import Callable, Sequence
 from pymavlink.dialects.v20 import common as mavlink
 
 from ..control.types import State
+from .actuators import N_CONTROLS, ActuatorOutput
 from .errors import LinkError
 from .framing import FrameParser, LinkStats
 from .procedures import Procedures
@@ -46,7 +47,6 @@ from .url import LinkUrl, parse_url
 
 DEFAULT_SYSTEM_ID = 245  # an offboard computer's own system id (not the vehicle's 1, not a GCS's 255)
 DEFAULT_COMPONENT_ID = mavlink.MAV_COMP_ID_ONBOARD_COMPUTER  # 191
-N_CONTROLS = 8
 _MAX_DRAIN_READS = 64
 
 
@@ -61,13 +61,13 @@ class StateEvent:
     time_us: int  # the message's own timestamp in µs (vehicle clock)
 
 
-class Session(Procedures):
+class Session(Procedures, ActuatorOutput):
     """MAVLink 2 session with one vehicle. See the module docstring for the life cycle."""
 
     def __init__(self, transport: Transport, *, system_id: int = DEFAULT_SYSTEM_ID,
                  component_id: int = DEFAULT_COMPONENT_ID, tlog=None, target_system: int | None = None,
                  state_source: str = "auto", heartbeat_period_s: float = 1.0, latest_only: bool = True,
-                 safe_controls: Sequence[float] | None = None):
+                 safe_controls: Sequence[float] | None = None, control_rate_hz: float | None = None):
         self.transport = transport
         self.url = transport.url.text
         self.stats = LinkStats()
@@ -75,6 +75,7 @@ class Session(Procedures):
         self.target_system = target_system
         self.heartbeat_period_s = heartbeat_period_s
         self.latest_only = latest_only
+        self.control_period_s = 1.0 / control_rate_hz if control_rate_hz else None  # see actuators.py
         self.safe_controls = tuple(safe_controls) if safe_controls is not None else (0.0,) * N_CONTROLS
         if len(self.safe_controls) != N_CONTROLS or not all(math.isfinite(c) for c in self.safe_controls):
             raise ValueError(f"safe_controls must be {N_CONTROLS} finite values")
@@ -144,7 +145,7 @@ class Session(Procedures):
     def _dispatch(self, msg, arrival_ns: int) -> None:
         v = self.vehicle
         src_sys, src_comp = msg.get_srcSystem(), msg.get_srcComponent()
-        mid = msg.id
+        mid = msg.get_msgId()  # not msg.id: some messages (HIGHRES_IMU) have a field named "id"
         if v.system_id is None:
             if not self._lock_candidate(msg, src_sys):
                 self.stats.foreign_frames += 1
@@ -186,7 +187,7 @@ class Session(Procedures):
         self._pending = self.latest = ev
 
     def _lock_candidate(self, msg, src_sys: int) -> bool:
-        return (msg.id == mavlink.MAVLINK_MSG_ID_HEARTBEAT
+        return (msg.get_msgId() == mavlink.MAVLINK_MSG_ID_HEARTBEAT
                 and msg.autopilot != mavlink.MAV_AUTOPILOT_INVALID
                 and msg.type not in (mavlink.MAV_TYPE_GCS, mavlink.MAV_TYPE_ONBOARD_CONTROLLER)
                 and (self.target_system is None or src_sys == self.target_system))
@@ -209,6 +210,7 @@ class Session(Procedures):
                     break
                 self._receive(data, time.perf_counter_ns())
         ev, self._pending = self._pending, None
+        self._answer_due = True
         return ev
 
     def poll_state(self) -> StateEvent | None:
@@ -224,6 +226,7 @@ class Session(Procedures):
                 return True
             if self._pending is not None:
                 self._pending = None
+                self._answer_due = True
                 if self._hold is not None:
                     self._send_controls(self._hold, None)
             remaining = deadline - time.monotonic()
@@ -248,59 +251,6 @@ class Session(Procedures):
         self.send_message(mavlink.MAVLink_heartbeat_message(
             mavlink.MAV_TYPE_ONBOARD_CONTROLLER, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, mavlink.MAV_STATE_ACTIVE, 3))
         self.stats.heartbeats_out += 1
-
-    def send_actuators(self, controls: Sequence[float], time_usec: int | None = None, group: int = 0) -> int:
-        """SET_ACTUATOR_CONTROL_TARGET (139): ``controls`` are the normalised actuator signals in the
-        airframe's output order (≤ 8, padded with 0). NaN/inf → the safe value, out of [-1, 1] → clipped (both
-        counted). ``time_usec`` defaults to the timestamp of the latest state (vehicle clock). Returns
-        ``time.perf_counter_ns()`` right after the send, for the latency measurement."""
-        if len(controls) > N_CONTROLS:
-            raise ValueError(f"SET_ACTUATOR_CONTROL_TARGET carries {N_CONTROLS} controls, got {len(controls)}")
-        return self._send_controls(controls, time_usec, group)
-
-    def _send_controls(self, controls, time_usec, group: int = 0) -> int:
-        v = self.vehicle
-        if v.system_id is None:
-            raise LinkError(f"{self.url}: not connected to a vehicle yet (call connect())")
-        values = list(self.safe_controls)
-        st = self.stats
-        for i, c in enumerate(controls):
-            c = float(c)
-            if not math.isfinite(c):
-                st.controls_nonfinite += 1
-                continue
-            if c > 1.0 or c < -1.0:
-                st.controls_clipped += 1
-                c = 1.0 if c > 1.0 else -1.0
-            values[i] = c
-        for i in range(len(controls), N_CONTROLS):
-            values[i] = 0.0
-        if time_usec is None:
-            time_usec = self.latest.time_us if self.latest is not None else int((time.monotonic() - self._t0) * 1e6)
-        self.send_message(mavlink.MAVLink_set_actuator_control_target_message(
-            time_usec, group, v.system_id, v.component_id, values))
-        st.actuator_msgs += 1
-        self._last_actuator_s = time.monotonic()
-        return time.perf_counter_ns()
-
-    def hold_setpoint(self, controls: Sequence[float] | None, rate_hz: float = 20.0) -> None:
-        """Keep sending ``controls`` whenever nothing was sent for ``1/rate_hz`` (and on every new state inside
-        the session's own waits). ``None`` stops it. PX4 needs this stream before and while entering OFFBOARD."""
-        if controls is None:
-            self._hold = None
-            return
-        if len(controls) > N_CONTROLS:
-            raise ValueError(f"at most {N_CONTROLS} controls, got {len(controls)}")
-        if not rate_hz > 0.0:
-            raise ValueError("rate_hz must be > 0")
-        self._hold = tuple(float(c) for c in controls)
-        self._hold_period_s = 1.0 / rate_hz
-
-    def stream_setpoints(self, controls: Sequence[float], duration_s: float, rate_hz: float = 20.0) -> None:
-        """Hold ``controls`` and pump for ``duration_s`` (the hold stays on afterwards)."""
-        self.hold_setpoint(controls, rate_hz)
-        self._send_controls(self._hold, None)
-        self._wait_for(lambda: False, duration_s)
 
     # ------------------------------------------------------------------ timers
 
@@ -345,46 +295,6 @@ class Session(Procedures):
         finally:
             stop.set()
             thread.join()
-
-    # ------------------------------------------------------------------ closing
-
-    def close(self, *, disarm: bool | None = None, leave_offboard: bool = True) -> None:
-        """Leave offboard (if we entered it), disarm (``True``; ``None``: only if EXTENDED_SYS_STATE says the
-        vehicle is on the ground), then flush and close the tlog and the transport. Errors on the way are kept
-        in ``close_errors``, never raised — except a KeyboardInterrupt, re-raised after everything is closed."""
-        if self._closed:
-            return
-        interrupt: BaseException | None = None
-        try:
-            for step in (lambda: self._close_mode(leave_offboard), lambda: self._close_disarm(disarm)):
-                try:
-                    step()
-                except KeyboardInterrupt as exc:
-                    interrupt = exc
-                    self.close_errors.append(exc)
-                except Exception as exc:  # noqa: BLE001 - close is best effort, errors are reported
-                    self.close_errors.append(exc)
-        finally:
-            self._closed = True
-            self._hold = None
-            with contextlib.suppress(Exception):
-                self.transport.close()
-            if self._tlog is not None:
-                with self._write_lock, contextlib.suppress(Exception):
-                    self._tlog.close()
-        if interrupt is not None:
-            raise interrupt
-
-    def _close_mode(self, leave: bool) -> None:
-        if leave and self._offboard_by_us and not self.transport.closed and self.vehicle.locked:
-            self.leave_offboard()
-
-    def _close_disarm(self, disarm: bool | None) -> None:
-        v = self.vehicle
-        if not v.locked or self.transport.closed or not v.armed:
-            return
-        if disarm or (disarm is None and v.on_ground):
-            self.disarm()
 
     @property
     def closed(self) -> bool:

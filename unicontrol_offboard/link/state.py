@@ -71,7 +71,7 @@ class StateAssembler:
 
     def feed(self, msg) -> State | None:
         """Take any message; return the completed State or None."""
-        mid = msg.id
+        mid = msg.get_msgId()  # not msg.id: some messages (HIGHRES_IMU) have a field named "id"
         if mid == MSG_ODOMETRY:
             if self.driver == "attitude":
                 return None
