@@ -126,7 +126,8 @@ class FakeVehicle:
         self.landed_state = landed_state
         self.state = state or dict(p=(1.0, 2.0, -3.0), v_ned=(0.0, 0.0, 0.0), v_body=(0.0, 0.0, 0.0),
                                    q=(1.0, 0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0))
-        self.intervals = {k: 1.0 / v for k, v in (default_rates or {}).items()}
+        self.default_intervals = {k: 1.0 / v for k, v in (default_rates or {}).items()}
+        self.intervals = dict(self.default_intervals)
         self.armed = False
         self.custom_mode = 3 << 16  # POSCTL
         self.received = []
@@ -240,7 +241,12 @@ class FakeVehicle:
             mid, interval_us = int(msg.param1), msg.param2
             if interval_us < 0:
                 self.intervals.pop(mid, None)
-            elif interval_us > 0:
+            elif interval_us == 0:  # back to the default rate
+                if mid in self.default_intervals:
+                    self.intervals[mid] = self.default_intervals[mid]
+                else:
+                    self.intervals.pop(mid, None)
+            else:
                 self.intervals[mid] = interval_us * 1e-6
         elif c == mavlink.MAV_CMD_COMPONENT_ARM_DISARM:
             self.armed = msg.param1 == 1.0

@@ -85,6 +85,9 @@ def test_request_streams_measures_rates(connected):
         assert report["streams"][name]["count"] >= 3
         assert report["streams"][name]["rate_hz"] > 0.5 * TEST_RATE_HZ
     assert report["driver"] == "odometry" and session.state_driver == "odometry"
+    # ODOMETRY drives: the other two go back to the default rate (none, for this vehicle)
+    assert report["trimmed"] == ["ATTITUDE_QUATERNION", "LOCAL_POSITION_NED"]
+    assert ATT_Q not in vehicle.intervals and LPN not in vehicle.intervals
 
 
 def test_missing_streams_raise_stream_error():

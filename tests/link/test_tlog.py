@@ -60,7 +60,9 @@ def test_replay_every_state_with_latest_only_off(tmp_path):
     w.close()
     s = Session.open(parse_url(str(path)), latest_only=False)
     s.connect(timeout_s=1.0)
-    xs = []
+    first = s.poll_state()  # non-blocking, but it does read what is queued
+    assert first is not None and first.state.p_i[0] == 0.0
+    xs = [(first.state.p_i[0], first.time_us)]
     while (ev := s.wait_state(0.05)) is not None:
         xs.append((ev.state.p_i[0], ev.time_us))
     assert xs == [(float(i), 1000 * (i + 1)) for i in range(5)]

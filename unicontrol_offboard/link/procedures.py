@@ -112,11 +112,15 @@ class Procedures:
         return report
 
     def request_streams(self, rate_hz: float = 200.0, *, imu: bool = False, check_s: float = 1.0,
-                        min_fraction: float = 0.5, landed_state_hz: float = 2.0, **command_options) -> dict:
+                        min_fraction: float = 0.5, landed_state_hz: float = 2.0, trim: bool = True,
+                        **command_options) -> dict:
         """Ask for ODOMETRY, ATTITUDE_QUATERNION, LOCAL_POSITION_NED (and HIGHRES_IMU if ``imu``) at
         ``rate_hz`` and EXTENDED_SYS_STATE at ``landed_state_hz`` (optional), then check for ``check_s`` that
         they arrive at ≥ ``min_fraction`` of the rate. A state needs ODOMETRY, or ATTITUDE_QUATERNION with
-        LOCAL_POSITION_NED; the state driver is set from what arrived. Raises :class:`StreamError`."""
+        LOCAL_POSITION_NED; the state driver is set from what arrived. With ``trim``, when ODOMETRY drives,
+        ATTITUDE_QUATERNION and LOCAL_POSITION_NED go back to the autopilot's default rate (interval 0): at
+        the control rate they would only cost link bandwidth (a serial link at 921600 baud carries about
+        90 kB/s) and decode time. Raises :class:`StreamError`."""
         required = list(STATE_STREAMS) + ([MSG_HIGHRES_IMU] if imu else [])
         refused: dict[int, str] = {}
         for mid in required:
@@ -151,6 +155,14 @@ class Procedures:
                 "a state needs ODOMETRY, or ATTITUDE_QUATERNION and LOCAL_POSITION_NED", report)
         if self._assembler.source == "auto":
             self._assembler.driver = "odometry" if odometry else "attitude"
+        report["trimmed"] = []
+        if trim and self._assembler.driver == "odometry":
+            for mid in (MSG_ATTITUDE_QUATERNION, MSG_LOCAL_POSITION_NED):
+                try:
+                    self.command(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mid, 0.0, **command_options)
+                    report["trimmed"].append(msg_name(mid))
+                except (CommandDenied, CommandTimeout):
+                    pass
         if self.control_period_s is None:
             self.control_period_s = 1.0 / rate_hz  # the control clock of actuators.py
         report["driver"] = self._assembler.driver

@@ -200,18 +200,27 @@ class Session(Procedures, ActuatorOutput):
             while self._pending is None:
                 remaining = deadline - time.monotonic()
                 if remaining <= 0.0:
-                    return None
+                    self._drain(stop_at_state=True)  # a last look at what is already queued
+                    if self._pending is None:
+                        return None
+                    break
                 self.pump(remaining)
         if self.latest_only:
-            read = self.transport.read
-            for _ in range(_MAX_DRAIN_READS):  # bounded: a flood must not starve the caller
-                data = read(0.0)
-                if not data:
-                    break
-                self._receive(data, time.perf_counter_ns())
+            self._drain(stop_at_state=False)
         ev, self._pending = self._pending, None
         self._answer_due = True
         return ev
+
+    def _drain(self, stop_at_state: bool) -> None:
+        """Process what is queued without waiting (bounded: a flood must not starve the caller)."""
+        read = self.transport.read
+        for _ in range(_MAX_DRAIN_READS):
+            data = read(0.0)
+            if not data:
+                return
+            self._receive(data, time.perf_counter_ns())
+            if stop_at_state and self._pending is not None:
+                return
 
     def poll_state(self) -> StateEvent | None:
         """Non-blocking :meth:`wait_state`."""
