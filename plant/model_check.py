@@ -77,7 +77,7 @@ class ModelInfo:
     aircraft_file: Path
     files: list[Path] = field(default_factory=list)
     outputs: tuple[str, ...] = ()
-    properties_used: set[str] = field(default_factory=set)
+    properties_used: dict[str, Path] = field(default_factory=dict)   # property -> first file using it
     contacts_body_m: list[tuple[float, float, float]] = field(default_factory=list)
     defaults: dict[str, float] = field(default_factory=dict)
 
@@ -127,7 +127,7 @@ def _check_tree(path: Path, el: ET.Element, info: ModelInfo) -> None:
                     raise PlantModelError(path, f"<property value=...> of {name!r} is not a number")
                 info.defaults[name] = float(node.get("value"))
             else:
-                info.properties_used.add(name)
+                info.properties_used.setdefault(name, path)
 
 
 def _check_table(path: Path, node: ET.Element) -> None:
@@ -231,4 +231,4 @@ def check_properties(fdm, info: ModelInfo) -> None:
     pm = fdm.get_property_manager()
     missing = sorted(p for p in info.properties_used if not pm.hasNode(p))
     if missing:
-        raise PlantModelError(info.aircraft_file, f"undefined properties used: {', '.join(missing)}")
+        raise PlantModelError(info.properties_used[missing[0]], f"undefined properties used: {', '.join(missing)}")

@@ -192,16 +192,8 @@ class Plant:
         self.model_root = root
         self.output_names: tuple[str, ...] = self.info.outputs
         self._motor = tuple(k == "motor" for k in self.info.output_kinds)
-        self._fdm = self._load(root)
-        pm = self._fdm.get_property_manager()
-        self._ctl = [pm.get_node(f"hil/control[{i}]").set_double_value for i in range(len(self.output_names))]
-        self._armed_node = pm.get_node("hil/armed").set_double_value
-        self._raw = _RawReader(self._fdm)
-        self._run = self._fdm.run
         self._dt_us = 1e6 / cfg.physics_hz
-        self.bad_actuator_values = 0
-        self.trim = None
-        self._setup()
+        self.reset()
 
     # ---- construction helpers -------------------------------------------------------------
     def _patched_root(self, root: Path) -> Path:
@@ -246,6 +238,7 @@ class Plant:
         self._wind.configure(fdm, int(s_jsb.generate_state(1)[0] & 0x7FFFFFFF))
         self._frame = geo.LocalFrame(cfg.home_lat_deg, cfg.home_lon_deg, cfg.home_alt_m)
         self._k = 0
+        self._turb_on = False
         for st in self._first_order_states():  # motors stopped, surfaces centred
             fdm[st] = 0.0
             fdm[st + "-prev"] = 0.0
@@ -257,6 +250,8 @@ class Plant:
             for _ in range(int(SETTLE_S * cfg.physics_hz)):
                 self._run()
         self.bad_actuator_values = 0
+        self._turb_on = True
+        self._wind.activate(fdm)
         self._sens = SensorModel(self._sensor_cfg, s_sens, cfg.physics_hz, self._frame, self._raw,
                                  noise=cfg.sensor_noise, airspeed_sensor=cfg.airframe != "quadrotor")
         self._next_evt = min(self._sens.next_event, self._wind.next_gust_step)
@@ -336,12 +331,14 @@ class Plant:
 
     def _prime_states(self) -> None:
         fdm = self._fdm
+        self._wind.activate(fdm, False)  # never run_ic with turbulence on (see wind.py)
         fdm.run_ic()  # dt = 0: computes the commands, leaves the states
         for state in self._first_order_states():
             cmd = state.replace("-pos-deg", "-cmd-deg") if state.endswith("-pos-deg") else state + "-cmd"
             fdm[state] = fdm[cmd]
             fdm[state + "-prev"] = fdm[cmd]
         fdm.run_ic()
+        self._wind.activate(fdm, self._turb_on)
         self._primed = True
 
     def _first_order_states(self) -> list[str]:
@@ -409,8 +406,15 @@ class Plant:
         return {p: self._fdm[p] for p in self._first_order_states()}
 
     def reset(self) -> None:
-        """Back to the initial state with the same seed (an identical run follows)."""
-        self._fdm.reset_to_initial_conditions(0)  # also restores the XML defaults of params/*
+        """Back to the initial state with the same seed: a fresh JSBSim instance (JSBSim's own
+        reset leaves last-bit differences in its integrator state), so an identical run follows."""
+        self._fdm = self._load(self.model_root)
+        pm = self._fdm.get_property_manager()
+        self._ctl = [pm.get_node(f"hil/control[{i}]").set_double_value for i in range(len(self.output_names))]
+        self._armed_node = pm.get_node("hil/armed").set_double_value
+        self._raw = _RawReader(self._fdm)
+        self._run = self._fdm.run
+        self.bad_actuator_values = 0
         self.trim = None
         self._setup()
 

@@ -245,6 +245,8 @@ class SensorModel:
 
     def _sample_gps(self, k: int) -> None:
         lat, lon, alt, vn, ve, vd = self.reader.gps_state()
+        if not math.isfinite(lat + lon + alt + vn + ve + vd):
+            raise FloatingPointError(f"plant state is not finite at step {k}")
         w = self._r_gps.standard_normal(6) * self._gps_amp
         e = self._gps_err
         for i in range(6):

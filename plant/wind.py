@@ -23,7 +23,10 @@ JSBSim facts (AIRFRAME-FACTS sec. 5 [W]): turbulence needs both
 ``atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps`` and ``.../severity`` (severity 0 =
 off); below 1000 ft the scale lengths use h = altitude above SEA LEVEL (L_w = h), not above
 ground, so with home at 30 m MSL the turbulence is a little longer-scaled than a ground-referenced
-model would make it. The turbulence and gust random numbers come from the generator seeded by
+model would make it. JSBSim's Dryden filters are driven by the vehicle's airspeed (frozen
+turbulence, time constants L/V; zero output at V = 0): a vehicle hovering in still air sees
+almost no turbulence, so give a hovering vehicle the mean wind that goes with W20 as well
+(e.g. ``steady:0:4:0+turb:6``). The turbulence and gust random numbers come from the generator seeded by
 ``atmosphere/randomseed`` (set from the plant seed), so a run is reproducible.
 """
 
@@ -136,19 +139,26 @@ class WindDriver:
         return now_step + max(1, int(round(wait_s * self._hz)))
 
     def configure(self, fdm, jsbsim_seed: int) -> None:
-        """Set steady wind, turbulence and the JSBSim wind random seed (before run_ic)."""
+        """Seed JSBSim's wind generator and set the turbulence parameters (before run_ic).
+
+        JSBSim's run_ic re-initialises the steady wind from the initial conditions and its
+        Tustin filter (turb-type 4) turns the whole state into NaN when run_ic (dt = 0) runs
+        while it is on, so the wind itself is switched on by :meth:`activate` after the last
+        run_ic (the plant calls it again after each run_ic of its own)."""
         sp = self.spec
         fdm["atmosphere/randomseed"] = int(jsbsim_seed)
-        n, e, d = sp.steady_ned_m_s
+        fdm["atmosphere/turb-type"] = 0
+        if sp.has_turbulence:
+            fdm["atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"] = sp.turb_w20_m_s * FPS_PER_M_S
+            fdm["atmosphere/turbulence/milspec/severity"] = sp.turb_severity
+
+    def activate(self, fdm, on: bool = True) -> None:
+        """Steady wind and turbulence on (after the last run_ic) or turbulence off (before one)."""
+        n, e, d = self.spec.steady_ned_m_s
         fdm["atmosphere/wind-north-fps"] = n * FPS_PER_M_S
         fdm["atmosphere/wind-east-fps"] = e * FPS_PER_M_S
         fdm["atmosphere/wind-down-fps"] = d * FPS_PER_M_S
-        if sp.has_turbulence:
-            fdm["atmosphere/turb-type"] = sp.turb_type
-            fdm["atmosphere/turbulence/milspec/windspeed_at_20ft_AGL-fps"] = sp.turb_w20_m_s * FPS_PER_M_S
-            fdm["atmosphere/turbulence/milspec/severity"] = sp.turb_severity
-        else:
-            fdm["atmosphere/turb-type"] = 0
+        fdm["atmosphere/turb-type"] = self.spec.turb_type if (on and self.spec.has_turbulence) else 0
 
     def fire_gust(self, fdm, now_step: int) -> None:
         """Start one 1-cosine gust (JSBSim cosine-gust, local NED frame) and schedule the next."""
