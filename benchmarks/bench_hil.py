@@ -84,11 +84,14 @@ def bench_pixhawk_lockstep(airframe: str, seconds: float) -> tuple[float, float]
     try:
         client.wait_heartbeat()
         client.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_ODOMETRY, 5000)
+        client.actuators([0.0] * 4)  # lockstep starts; drop what the real-time prelude queued
+        while client.recv(timeout_s=0.3) is not None:
+            pass
         client.actuators([0.0] * 4)
         od = client.recv("ODOMETRY", 10.0)
         n, t0, first = 0, time.perf_counter(), od.time_usec
         while time.perf_counter() - t0 < seconds:
-            client.actuators([0.0] * 4, t_us=od.time_usec)
+            client.actuators([0.0] * 4, t_us=first + 5000 * (n + 1))  # a 200 Hz control clock
             od = client.recv("ODOMETRY", 10.0)
             n += 1
         wall = time.perf_counter() - t0

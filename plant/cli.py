@@ -130,12 +130,16 @@ def main(argv=None) -> int:
         return 2
     log = (lambda *a, **k: None) if args.quiet else (lambda text: print(text, file=sys.stderr, flush=True))
     try:
-        from .physics import Plant, PlantConfig
+        from .physics import Plant, PlantConfig, PlantModelError
+    except ImportError as e:
+        print(f"unicontrol-plant: cannot load the physics: {e}", file=sys.stderr)
+        return 2
+    try:
         cfg = PlantConfig(airframe=args.airframe, physics_hz=args.physics_hz, seed=args.seed, sets=plant_sets,
                           wind=args.wind, initial=args.initial, home_lat_deg=lat, home_lon_deg=lon,
                           home_alt_m=alt, sensor_noise=not args.no_noise)
         plant = Plant(cfg)
-    except (ValueError, KeyError, OSError) as e:
+    except (ValueError, KeyError, OSError, PlantModelError) as e:
         print(f"unicontrol-plant: {e}", file=sys.stderr)
         return 2
     stop = _Stop()

@@ -162,13 +162,11 @@ class HilBridge:
     # ------------------------------------------------------------ exchange
     def exchange(self) -> None:
         """One HIL period: physics, GPS/state/sensor messages, and in lockstep the wait for actuators."""
-        plant, fields, gps = self.plant, 0, None
+        plant = self.plant
         for _ in range(self.steps):
             plant.step()
-            s = plant.sensors
-            fields |= s.fields_updated
-            if s.gps is not None:
-                gps = s.gps
+        s = plant.pop_sensors()  # bits and newest GPS fix of everything since the previous exchange
+        fields, gps = s.fields_updated, s.gps
         t = plant.time_us
         self.stats.exchanges += 1
         if gps is not None:

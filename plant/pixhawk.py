@@ -250,7 +250,7 @@ class SoftwarePixhawk:
             self._next_land_check_us = now + 20_000
             est = self.estimator.estimate(now)
             if est is not None:
-                ratio = self.nav.thrust_ratio(self.outputs) if self.multicopter else 0.0
+                ratio = self.nav.thrust_ratio(self.outputs) if self.multicopter else self.throttle()
                 self.landing.update(now, est, self.armed, ratio)
                 self._auto_disarm(now)
         self.outputs = self._compute_outputs(est, dt)

@@ -13,7 +13,8 @@ geometry (thrust and reaction torque per rotor, ``k_q/k_t``) → motor output, w
 
 Fixed wing: wings level (roll P-D on aileron), pitch P-D on elevator, yaw damper on rudder. Hold:
 pitch holds the altitude of entry, throttle the airspeed of entry (at least 8 m/s); Land: throttle
-idle and a shallow glide (pitch -4°). Surface signs come from the surfaces' moment arms.
+idle and a shallow glide (pitch -2°, with a slow integral on the pitch error). Surface signs come
+from the surfaces' moment arms.
 """
 
 from __future__ import annotations
@@ -156,9 +157,11 @@ class FixedWingNav:
             axis = max(range(3), key=lambda i: abs(arm[i]))
             self.surf[axis] = (names.index(s["px4_function"]), 1.0 if arm[axis] > 0 else -1.0)
         self.alt_sp, self.speed_sp = 0.0, 9.0
+        self.pitch_integ = 0.0
 
     def reset(self, est) -> None:
         self.alt_sp = est.alt_msl_m
+        self.pitch_integ = 0.0
         v = est.vel_ned_m_s
         self.speed_sp = max(8.0, math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2))
 
@@ -168,13 +171,15 @@ class FixedWingNav:
         v = est.vel_ned_m_s
         speed = max(est.airspeed_m_s, math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2), 1.0)
         if land:
-            throttle, pitch_sp = 0.0, math.radians(-4.0)
+            throttle, pitch_sp = 0.0, math.radians(-2.0)
         else:
             pitch_sp = _clip(0.08 * (est.alt_msl_m - self.alt_sp) * -1.0 + 0.05 * v[2] * -1.0 + 0.05,
                              math.radians(-15), math.radians(20))
             throttle = _clip(0.45 + 0.1 * (self.speed_sp - speed), 0.15, 1.0)
         scale = _clip((9.0 / speed) ** 2, 0.2, 4.0)
-        moment = {0: 1.2 * (0.0 - roll) - 0.15 * p, 1: 1.0 * (pitch_sp - pitch) - 0.15 * q, 2: -0.3 * r}
+        self.pitch_integ = _clip(self.pitch_integ + 0.5 * (pitch_sp - pitch) * dt, -0.3, 0.3)
+        moment = {0: 1.2 * (0.0 - roll) - 0.15 * p, 1: 1.0 * (pitch_sp - pitch) + self.pitch_integ - 0.15 * q,
+                  2: -0.3 * r}
         out = [0.0] * self.n_out
         for i in self.motor:
             out[i] = throttle
@@ -191,9 +196,11 @@ def make_nav(airframe: str, kind: str, output_names):
 
 
 class LandDetector:
-    """Landed when slow (|v_d| < 0.5 m/s, horizontal < 1 m/s; fixed wing < 2 m/s) and, for a multicopter,
-    disarmed or with rotor thrust below 0.7 of the weight — held for 0.5 s. (In free air that thrust
-    would accelerate the vehicle down past 0.5 m/s within the 0.5 s.)"""
+    """Landed when slow and not pushing — held for 0.5 s. Multicopter: |v_d| < 0.5 m/s, horizontal
+    < 1 m/s, disarmed or rotor thrust below 0.7 of the weight (in free air that thrust would take the
+    vehicle down past 0.5 m/s within the 0.5 s). Fixed wing: |v_d| < 0.5 m/s, horizontal < 4 m/s,
+    disarmed or throttle below 0.25 (an agile fixed wing hovering on its propeller is slow too, but
+    needs about 0.6 throttle)."""
 
     def __init__(self, multicopter: bool, landed: bool = True):
         self.mc = multicopter
@@ -206,7 +213,7 @@ class LandDetector:
         if self.mc:
             cond = abs(v[2]) < 0.5 and vh < 1.0 and (not armed or thrust_ratio < 0.7)
         else:
-            cond = abs(v[2]) < 0.5 and vh < 2.0
+            cond = abs(v[2]) < 0.5 and vh < 4.0 and (not armed or thrust_ratio < 0.25)
         if not cond:
             self.landed, self._since_us = False, None
         elif not self.landed:

@@ -10,9 +10,13 @@ Pacing (issue 3 §4):
 - **lockstep** (``--lockstep``, the default): every SET_ACTUATOR_CONTROL_TARGET addressed to us
   advances the simulation one control period, then the state streams go out — so a controller that
   answers each state gets a fresh state every period and the run does not depend on the machine's
-  speed. The period: the difference of consecutive ``time_usec`` stamps of the actuator messages when
-  the sender stamps them (1..100 ms), else the parameter SIM_LOCKSTEP_DT (5 ms = 200 Hz). Messages
-  are taken one at a time at period boundaries, so what a message does happens at a defined
+  speed. The period: the difference of consecutive ``time_usec`` stamps when the sender stamps its
+  messages from a control clock (first state's time + k·period; unicontrol's link does) and the
+  difference is 1..100 ms; otherwise (stamp 0, a repeated stamp, anything else) the parameter
+  SIM_LOCKSTEP_DT (default 5 ms = 200 Hz). Rounded to whole physics steps. Caution: a sender that
+  stamps each message with the time of the state it answers only echoes our own period back, so
+  whatever period it started with persists — such a sender should stamp 0 and set SIM_LOCKSTEP_DT.
+  Messages are taken one at a time at period boundaries, so what a message does happens at a defined
   simulation time. If the next actuator message is later than ``lockstep_wait_s`` (0.5 s of wall
   time) the loop logs it and falls back to real time — a dead offboard process still meets the
   offboard-loss failsafe — and re-enters lockstep with the next actuator message.
@@ -42,9 +46,9 @@ class PixhawkLoop:
         self.budget = 0
         self.step_us = 0
         self.period_us = 0
+        self._last_stamp_us = None
         self.fallbacks = 0
         self.lockstep_periods = 0
-        self._last_stamp_us = None
         self._ever_engaged = False
         self._rt_wall0 = self._rt_sim0 = 0.0
         self._fds = [l.fileno() for l in self.links if l.fileno() is not None]
@@ -81,8 +85,7 @@ class PixhawkLoop:
         return False
 
     def _grant(self, msg) -> None:
-        stamp = int(msg.time_usec)
-        period = 0
+        stamp, period = int(msg.time_usec), 0
         if self._last_stamp_us is not None and stamp > self._last_stamp_us:
             delta = stamp - self._last_stamp_us
             if 1000 <= delta <= 100_000:
@@ -139,7 +142,7 @@ class PixhawkLoop:
                              f"t={self.plant.time_us / 1e6:.3f} s; running in real time")
                     self._rebase()
                     continue
-                self._wait(self.wait_s - (now - waiting_since))
+                self._wait(min(0.1, self.wait_s - (now - waiting_since)))  # stay responsive to stop
                 continue
             if self.frozen_start and not self._ever_engaged:
                 self._frozen_tick()

@@ -1,0 +1,140 @@
+"""The PX4 HIL exchange over a real TCP socket, against a peer that behaves as PX4's simulator_mavlink
+(connects as client, HEARTBEAT, SET_MESSAGE_INTERVAL for HIL_STATE_QUATERNION, lockstep actuators)."""
+
+from __future__ import annotations
+
+import math
+import threading
+
+import pytest
+
+from plant.hil import HilBridge, run_hil
+from plant.link import MavlinkLink
+from plant.physics import Plant, PlantConfig
+from plant.transport import open_transport
+from tests.plant.mav_peer import Px4SimClient, isa_pressure_hpa, norm
+
+HOME_ALT = 30.0
+ACCEL, GYRO, MAG, BARO = 0x7, 0x38, 0x1C0, 0x200 | 0x800 | 0x1000
+
+
+class HilServer:
+    """The plant's HIL side (bridge + run_hil) in a background thread on a free TCP port."""
+
+    def __init__(self, airframe="quadrotor", steps=4, lockstep_timeout_s=1.0, initial="ground", noise=True):
+        self.plant = Plant(PlantConfig(airframe=airframe, seed=3, initial=initial, home_alt_m=HOME_ALT,
+                                       sensor_noise=noise))
+        self.logs: list[str] = []
+        self.bridge = HilBridge(self.plant, MavlinkLink(open_transport("tcp:127.0.0.1:0"), 1, 51),
+                                steps_per_exchange=steps, lockstep_timeout_s=lockstep_timeout_s,
+                                log=self.logs.append)
+        self.port = self.bridge.link.transport.local_port
+        self._stop = threading.Event()
+        self._th = threading.Thread(target=run_hil, args=(self.bridge, self._stop.is_set, steps * 1e-3), daemon=True)
+
+    def __enter__(self):
+        self._th.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._stop.set()
+        self._th.join(timeout=20)
+        self.bridge.link.close()
+        assert not self._th.is_alive()
+
+
+def _lockstep_run(peer, n, controls=(0.0, 0.0, 0.0, 0.0), armed=False, others=None):
+    """Answer n HIL_SENSOR messages; returns them."""
+    sensors = []
+    for _ in range(n):
+        s = peer.recv_sensor(timeout_s=10.0, collect=others)
+        assert s is not None, "no HIL_SENSOR"
+        sensors.append(s)
+        peer.actuators(controls, armed=armed, lockstep=True, t_us=s.time_usec)
+    return sensors
+
+
+def test_lockstep_exchange_at_rest_time_fields_and_units():
+    with HilServer() as srv:
+        peer = Px4SimClient(srv.port)
+        peer.hello(state_interval_us=5000)
+        others: list = []
+        first = peer.recv_sensor(timeout_s=10.0, collect=others)  # before lockstep: real time
+        peer.actuators([0.0] * 4, armed=False, lockstep=True, t_us=first.time_usec)
+        sensors = _lockstep_run(peer, 500, others=others)  # 2 s of simulation at dt = 4 ms
+        peer.close()
+    t = [s.time_usec for s in sensors]
+    assert all(b - a == 4000 for a, b in zip(t, t[1:])), "time_usec must advance by dt per HIL_SENSOR"
+    assert all(s.id == 0 for s in sensors)
+    assert all(s.fields_updated & (ACCEL | GYRO) == ACCEL | GYRO for s in sensors)
+    assert any(s.fields_updated & MAG == MAG for s in sensors)
+    assert any(s.fields_updated & BARO == BARO for s in sensors)
+    assert not any(s.fields_updated & 0x80000000 for s in sensors)
+    acc = [sum(s.xacc for s in sensors) / len(sensors), sum(s.yacc for s in sensors) / len(sensors),
+           sum(s.zacc for s in sensors) / len(sensors)]
+    # FRD specific force; the tolerance is 3 sigma of the IMU turn-on bias (0.196 m/s^2, plant/sensors.py)
+    assert abs(acc[0]) < 0.6 and abs(acc[1]) < 0.6 and abs(acc[2] + 9.81) < 0.6
+    assert max(abs(s.xgyro) + abs(s.ygyro) + abs(s.zgyro) for s in sensors) < 0.5
+    assert 0.25 < norm((sensors[-1].xmag, sensors[-1].ymag, sensors[-1].zmag)) < 0.7  # gauss
+    p = sum(s.abs_pressure for s in sensors) / len(sensors)
+    assert abs(p - isa_pressure_hpa(HOME_ALT)) < 0.5  # hPa, ISA at the home altitude
+    assert abs(sensors[-1].pressure_alt - HOME_ALT) < 3.0
+    assert -20 < sensors[-1].temperature < 40
+    gps = [m for m in others if m.get_type() == "HIL_GPS"]
+    span_s = (t[-1] - t[0]) * 1e-6
+    assert len(gps) >= 5 * span_s - 1, "HIL_GPS at >= 5 Hz"
+    g = gps[-1]
+    assert g.fix_type == 3 and g.satellites_visible >= 6
+    assert abs(g.lat - 455048000) < 500 and abs(g.lon + 735772000) < 700  # degE7: ~5 m, GPS error ~1.2 m sigma
+    assert abs(g.alt - HOME_ALT * 1000) < 3000  # mm
+    states = [m for m in others if m.get_type() == "HIL_STATE_QUATERNION"]
+    assert abs(len(states) - span_s * 200) <= 3, "HIL_STATE_QUATERNION at the requested 200 Hz"
+    st = states[-1]
+    assert abs(norm(st.attitude_quaternion) - 1.0) < 1e-4
+    assert abs(st.alt - HOME_ALT * 1000) < 500
+    acks = [m for m in others if m.get_type() == "COMMAND_ACK"]
+    assert acks and acks[0].result == 0
+
+
+def test_armed_full_throttle_climbs_and_disarmed_stays_idle():
+    with HilServer() as srv:
+        peer = Px4SimClient(srv.port)
+        peer.hello()
+        peer.recv_sensor(timeout_s=10.0)
+        peer.actuators([1.0] * 4, armed=False)  # disarmed: outputs must stay idle
+        _lockstep_run(peer, 250, controls=[1.0] * 4, armed=False)
+        alt_disarmed = srv.plant.truth.alt_msl_m
+        _lockstep_run(peer, 250, controls=[1.0] * 4, armed=True)  # 1 s at full throttle
+        alt_armed = srv.plant.truth.alt_msl_m
+        peer.close()
+    assert abs(alt_disarmed - HOME_ALT) < 0.2
+    assert alt_armed - HOME_ALT > 1.0
+    assert srv.bridge.armed and srv.bridge.lockstep
+
+
+def test_channel_map_nan_and_range_are_clamped_and_counted():
+    with HilServer() as srv:
+        peer = Px4SimClient(srv.port)
+        peer.hello()
+        peer.recv_sensor(timeout_s=10.0)
+        peer.actuators([float("nan"), 2.0, -0.5, 0.25], armed=True)
+        peer.recv_sensor(timeout_s=10.0)
+        peer.close()
+    st = srv.bridge.stats
+    assert st.nan_controls >= 1 and st.clamped_controls >= 2
+    assert srv.bridge.outputs == [0.0, 1.0, 0.0, 0.25]
+
+
+def test_lockstep_timeout_is_bounded_logged_and_the_simulation_goes_on():
+    with HilServer(lockstep_timeout_s=0.2) as srv:
+        peer = Px4SimClient(srv.port)
+        peer.hello()
+        s0 = peer.recv_sensor(timeout_s=10.0)
+        peer.actuators([0.0] * 4, lockstep=True)
+        s1 = peer.recv_sensor(timeout_s=10.0)  # lockstep now: do not answer this one
+        s2 = peer.recv_sensor(timeout_s=5.0)  # arrives after the bounded wait
+        peer.close()
+    assert s2 is not None and s2.time_usec - s1.time_usec == 4000
+    assert srv.bridge.stats.lockstep_timeouts >= 1
+    assert any("lockstep" in line for line in srv.logs)
+    assert s0.time_usec < s1.time_usec

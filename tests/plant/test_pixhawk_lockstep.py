@@ -1,0 +1,141 @@
+"""Lockstep with the offboard process: one control period per SET_ACTUATOR_CONTROL_TARGET, a fresh state
+right after each period, fall back to real time when the offboard stops, the offboard-loss failsafe
+within COM_OF_LOSS_T + 0.1 s of simulation time, Land and auto-disarm, and bit-identical reruns."""
+
+from __future__ import annotations
+
+from contextlib import contextmanager
+
+from pymavlink.dialects.v20 import common as mavlink
+
+from plant.physics import Plant, PlantConfig
+from plant.pixhawk_runner import build_software_pixhawk
+from tests.plant.mav_peer import MavClient, run_in_thread
+
+M = mavlink
+LAND = (4 << 16) | (6 << 24)
+CUSTOM = M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
+
+
+@contextmanager
+def lockstep_vehicle(params=None, frozen_start=False, wait_s=0.5, seed=11, initial="ground"):
+    client = MavClient()
+    cfg = PlantConfig(airframe="quadrotor", seed=seed, initial=initial)
+    logs: list[str] = []
+    loop = build_software_pixhawk(Plant(cfg), cfg, mavlink_url=f"udpout:127.0.0.1:{client.port}", gcs_url=None,
+                                  lockstep=True, params=params, frozen_start=frozen_start,
+                                  lockstep_wait_s=wait_s, log=logs.append)
+    try:
+        with run_in_thread(loop):
+            assert client.wait_heartbeat() is not None
+            yield client, loop, logs
+    finally:
+        client.close()
+        for link in loop.links:
+            link.close()
+
+
+def _streams(c, hz=200):
+    for mid in (M.MAVLINK_MSG_ID_ODOMETRY, M.MAVLINK_MSG_ID_ATTITUDE):
+        assert c.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, mid, 1e6 / hz).result == M.MAV_RESULT_ACCEPTED
+
+
+def _engage(c):
+    """First actuator message (lockstep starts), then drop what the real-time prelude queued."""
+    c.actuators([0.0] * 4)
+    while c.recv(timeout_s=0.3) is not None:
+        pass
+
+
+def _tick(c, controls, stamp_us=0):
+    """Send one actuator message, return the ODOMETRY that follows the period it bought."""
+    c.actuators(controls, t_us=stamp_us)
+    return c.recv("ODOMETRY", 10.0)
+
+
+def test_each_actuator_message_advances_one_period_and_a_fresh_state_follows():
+    with lockstep_vehicle() as (c, loop, logs):
+        _streams(c, 200)
+        _engage(c)
+        od = _tick(c, [0.0] * 4)
+        t = [od.time_usec]
+        for _ in range(40):
+            t.append(_tick(c, [0.0] * 4).time_usec)
+        assert all(b - a == 5000 for a, b in zip(t, t[1:])), "5 ms (SIM_LOCKSTEP_DT) per message"
+        # a 100 Hz controller: SIM_LOCKSTEP_DT = 10 ms per message
+        c.send(M.MAVLink_param_set_message(1, 1, b"SIM_LOCKSTEP_DT", 10.0, M.MAV_PARAM_TYPE_REAL32))
+        assert c.recv("PARAM_VALUE", 5.0, cond=lambda m: m.param_id == "SIM_LOCKSTEP_DT").param_value == 10.0
+        t2 = [_tick(c, [0.0] * 4, 1234).time_usec for _ in range(12)]  # a repeated stamp: the parameter
+        assert all(b - a == 10_000 for a, b in zip(t2[1:], t2[2:]))
+        # stamps from a control clock 20 ms apart (a 50 Hz controller): the period follows them
+        c.send(M.MAVLink_param_set_message(1, 1, b"SIM_LOCKSTEP_DT", 5.0, M.MAV_PARAM_TYPE_REAL32))
+        c.recv("PARAM_VALUE", 5.0, cond=lambda m: m.param_id == "SIM_LOCKSTEP_DT")
+        t3 = [_tick(c, [0.0] * 4, 2_000_000 + 20_000 * k).time_usec for k in range(12)]
+        assert all(b - a == 20_000 for a, b in zip(t3[1:], t3[2:]))
+        assert loop.engaged and any("lockstep: engaged" in line for line in logs)
+
+
+def test_offboard_loss_in_lockstep_falls_back_to_real_time_and_fails_safe_within_the_timeout():
+    with lockstep_vehicle(params={"MPC_LAND_SPEED": 1.5}) as (c, loop, logs):
+        _streams(c, 250)
+        _engage(c)
+        for _ in range(5):
+            _tick(c, [0.0] * 4)
+        assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+        assert c.command(M.MAV_CMD_DO_SET_MODE, CUSTOM, 6, 0).result == M.MAV_RESULT_ACCEPTED
+        z0 = _tick(c, [0.0] * 4).z
+        for _ in range(300):  # 1.5 s of simulation at 50 % throttle (hover is ~42 %), answering every state
+            od = _tick(c, [0.5] * 4)
+        assert z0 - od.z > 1.0, "the quad climbs"
+        last_state = c.recv("ATTITUDE", 5.0)
+        c.actuators([0.5] * 4)  # the last setpoint, at last_state's time; then the offboard goes silent
+        t_last_ms = last_state.time_boot_ms
+        before = None
+        while True:
+            m = c.recv(["ATTITUDE", "STATUSTEXT"], 10.0)
+            assert m is not None, "no failsafe"
+            if m.get_type() == "STATUSTEXT" and "Failsafe" in m.text:
+                break
+            if m.get_type() == "ATTITUDE":
+                before = m.time_boot_ms
+        after = c.recv("ATTITUDE", 5.0).time_boot_ms
+        assert "Land" in m.text
+        assert before - t_last_ms <= 1000 + 5, "no failsafe before COM_OF_LOSS_T"
+        assert after - t_last_ms <= 1100, "failsafe within COM_OF_LOSS_T + 0.1 s (simulation time)"
+        assert 1.0 < loop.px.stats.last_offboard_gap_s <= 1.1
+        assert c.recv("HEARTBEAT", 5.0, cond=lambda h: h.custom_mode == LAND) is not None
+        assert loop.fallbacks >= 1 and any("real time" in line for line in logs)
+        # the Pixhawk now lands by itself; actuator messages (ignored in LAND) only drive the clock
+        alt = []
+        for k in range(4000):
+            od = _tick(c, [0.0] * 4)
+            alt.append(-od.z)
+            if not loop.px.armed:
+                break
+        assert not loop.px.armed, f"landed and disarmed (COM_DISARM_LAND); altitudes {alt[::200]}"
+        assert max(alt) > 1.0 and alt[-1] < 0.8
+        assert loop.px.stats.refused_not_offboard > 0
+
+
+def _scripted_run():
+    """A fixed message sequence against a frozen-start lockstep vehicle; returns the states seen."""
+    out = []
+    with lockstep_vehicle(frozen_start=True, wait_s=10.0, seed=5) as (c, loop, logs):
+        _streams(c, 200)
+        assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+        _engage(c)
+        assert c.command(M.MAV_CMD_DO_SET_MODE, CUSTOM, 6, 0).result == M.MAV_RESULT_ACCEPTED
+        for k in range(200):
+            u = 0.9 if k < 120 else 0.3
+            od = _tick(c, [u, u, u * 0.98, u], 0)
+            out.append((od.time_usec, od.x, od.y, od.z, tuple(od.q), od.vx, od.vy, od.vz, od.rollspeed))
+        assert loop.fallbacks == 0
+    return out
+
+
+def test_lockstep_runs_are_identical_for_the_same_seed_and_messages():
+    a = _scripted_run()
+    b = _scripted_run()
+    assert len(a) == len(b) == 200
+    assert a == b
+    assert a[-1][3] < a[0][3] - 0.5  # it did fly (so equality is not trivial)
