@@ -207,6 +207,9 @@ class FakeVehicle:
             return self.local_position_ned()
         if mid == mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE:
             return self.extended_sys_state()
+        if mid == mavlink.MAVLINK_MSG_ID_HIGHRES_IMU:  # note: it has a field named "id"
+            return mavlink.MAVLink_highres_imu_message(self.now_us(), 0, 0, -9.8, *self.state["omega"], 0.2, 0, 0.4,
+                                                       1013.0, 0, 0, 20.0, 0x1FFF, 0)
         return None
 
     # ---------------------------------------------------------------- commands

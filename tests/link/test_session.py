@@ -305,3 +305,12 @@ def test_control_clock_advances_one_period_per_answered_state():
         assert until(lambda: len(v.received_of("SET_ACTUATOR_CONTROL_TARGET")) == 4)
         stamps = [m.time_usec for m in v.received_of("SET_ACTUATOR_CONTROL_TARGET")]
         assert stamps == [first.time_us, first.time_us, first.time_us + 5000, 42]
+
+
+def test_highres_imu_stream_is_requested_and_checked(connected):
+    session, vehicle = connected
+    report = session.request_streams(TEST_RATE_HZ, imu=True, check_s=0.3)
+    assert report["streams"]["HIGHRES_IMU"]["count"] >= 3
+    assert vehicle.intervals[mavlink.MAVLINK_MSG_ID_HIGHRES_IMU] == pytest.approx(0.01)
+    assert session.wait_state(1.0).source == "ODOMETRY"  # HIGHRES_IMU (field "id" = 0) is not a HEARTBEAT
+    assert session.vehicle.mode == "POSCTL"

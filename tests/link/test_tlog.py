@@ -67,3 +67,10 @@ def test_replay_every_state_with_latest_only_off(tmp_path):
         xs.append((ev.state.p_i[0], ev.time_us))
     assert xs == [(float(i), 1000 * (i + 1)) for i in range(5)]
     s.close()
+
+
+def test_unwritable_tlog_is_a_typed_error_and_frees_the_port(tmp_path):
+    from unicontrol_offboard.link import TransportError
+    import pytest
+    with pytest.raises(TransportError, match="cannot open tlog"):
+        Session.open("udp://127.0.0.1:0", tlog=str(tmp_path / "no-such-dir" / "x.tlog"))

@@ -104,7 +104,12 @@ class Session(Procedures, ActuatorOutput):
     def open(cls, url: str | LinkUrl, *, transport_options: dict | None = None, **kwargs) -> "Session":
         """Parse ``url``, open its transport and wrap it in a session (``kwargs`` go to ``__init__``)."""
         parsed = parse_url(url) if isinstance(url, str) else url
-        return cls(open_transport(parsed, **(transport_options or {})), **kwargs)
+        transport = open_transport(parsed, **(transport_options or {}))
+        try:
+            return cls(transport, **kwargs)
+        except BaseException:
+            transport.close()  # e.g. the tlog could not be created: do not leak the socket
+            raise
 
     @property
     def system_id(self) -> int:
