@@ -69,7 +69,7 @@ def test_replay_every_state_with_latest_only_off(tmp_path):
     s.close()
 
 
-def test_unwritable_tlog_is_a_typed_error_and_frees_the_port(tmp_path):
+def test_unwritable_tlog_is_a_typed_error(tmp_path):
     from unicontrol_offboard.link import TransportError
     import pytest
     with pytest.raises(TransportError, match="cannot open tlog"):
