@@ -17,6 +17,7 @@ Model knobs (both airframes unless marked):
   servo_tau_s         servo time constant, s (agile_fixed_wing)   params/servo-tau-s
   control_scale       x surface effectiveness (agile_fixed_wing)  params/control-scale
   slipstream_scale    x slipstream at the surfaces (agile_fixed_wing) params/slipstream-scale
+  aileron_scale, elevator_scale, rudder_scale   x one surface's power  params/<surface>-scale
   mass_kg             total mass, kg                              mass_balance/emptywt (patched XML)
   inertia_scale       x Ixx, Iyy, Izz                             mass_balance/ixx.. (patched XML)
   cg_x_m, cg_y_m, cg_z_m  CG offset from the nominal, body FRD, m mass_balance CG (patched XML)
@@ -66,6 +67,9 @@ MODEL_KNOBS: dict[str, Knob] = {k.name: k for k in (
     Knob("servo_tau_s", "params/servo-tau-s", False, ("agile_fixed_wing",), _POS, "servo time constant s"),
     Knob("control_scale", "params/control-scale", False, ("agile_fixed_wing",), _NONNEG, "x surface power"),
     Knob("slipstream_scale", "params/slipstream-scale", False, ("agile_fixed_wing",), _NONNEG, "x slipstream"),
+    Knob("aileron_scale", "params/aileron-scale", False, ("agile_fixed_wing",), _NONNEG, "x aileron power"),
+    Knob("elevator_scale", "params/elevator-scale", False, ("agile_fixed_wing",), _NONNEG, "x elevator power"),
+    Knob("rudder_scale", "params/rudder-scale", False, ("agile_fixed_wing",), _NONNEG, "x rudder power"),
     Knob("mass_kg", None, False, _BOTH, _POS, "mass kg"),
     Knob("inertia_scale", None, False, _BOTH, _POS, "x principal inertia"),
     Knob("cg_x_m", None, False, _BOTH, _ANY, "CG offset forward m"),

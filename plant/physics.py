@@ -11,36 +11,45 @@ to NED (the paper's q, Sect. 2), built from JSBSim's Z-Y-X Euler angles.
     for _ in range(1000):
         plant.step()
     plant.truth, plant.sensors
+
+The actuator models (Bulka & Nahon Eq. 58 with the Eq. 64-66 torque signs for the quadrotor; the
+slipstream-driven surfaces behind Eq. 60/67 for the fixed-wing) live in the JSBSim system files;
+see airframes/jsbsim/README.md for the models, their sources, trims and control power.
+
+PlantConfig: ``airframe`` quadrotor | agile_fixed_wing; ``physics_hz`` (50..20000, JSBSim dt);
+``seed`` (one numpy SeedSequence -> sensors, gusts, JSBSim's turbulence seed); ``sets`` mismatch
+and sensor knobs (plant/params.py); ``wind`` spec (plant/wind.py); ``initial`` "ground" (settled
+on the contacts for 0.6 s before t = 0) or "air:ALT_M:SPEED_M_S" (ALT above home, flying north;
+the fixed-wing starts in its level trim at SPEED, or hanging nose-up on its propeller when SPEED
+< 3 m/s; ``plant.trim`` holds the trim); home point; ``sensor_noise``; ``model_root``.
+
+Beyond the core interface: ``pop_sensors()`` (bits/GPS accumulated since the previous call, for
+readers that skip steps), ``latest_gps``/``gps_count``, ``actuator_state()`` (rpm, deg),
+``trim``, ``step_index``, ``fdm`` (the FGFDMExec), ``info`` (validated model), ``close()``.
 """
 
 from __future__ import annotations
 
 import math
-import os
-import shutil
 import tempfile
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Mapping, Sequence
 
-os.environ.setdefault("JSBSIM_DEBUG", "0")  # no banner / startup chatter
-import jsbsim  # noqa: E402
-import numpy as np  # noqa: E402
+import numpy as np
 
-from plant import geo  # noqa: E402
-from plant.model_check import ModelInfo, PlantModelError, check_properties, validate_model  # noqa: E402
-from plant.params import MASS_BALANCE_KNOBS, PlantConfigError, apply_property_knobs, patch_mass_balance, split_sets  # noqa: E402
-from plant.sensors import GpsFix, SensorConfig, SensorModel, SensorSample  # noqa: E402
-from plant.wind import WindDriver, WindSpecError, parse_wind  # noqa: E402
+from plant import geo
+from plant.model_check import ModelInfo, PlantModelError, validate_model
+from plant.params import MASS_BALANCE_KNOBS, PlantConfigError, apply_property_knobs, split_sets
+from plant.physics_jsbsim import FT, RawReader, euler_to_q, load_fdm, parse_initial, patched_model_root
+from plant.sensors import GpsFix, SensorConfig, SensorModel, SensorSample
+from plant.wind import WindDriver, WindSpecError, parse_wind
 
 __all__ = ["Plant", "PlantConfig", "Truth", "PlantModelError", "PlantConfigError", "SensorSample",
            "GpsFix", "MODEL_ROOT", "AIRFRAMES"]
 
 MODEL_ROOT = Path(__file__).resolve().parents[1] / "airframes" / "jsbsim"
 AIRFRAMES = ("quadrotor", "agile_fixed_wing")
-FT = 0.3048
-LBF = 4.4482216
 SETTLE_S = 0.6          # ground start: seconds of settling on the contacts before t = 0
 
 
@@ -74,97 +83,6 @@ class Truth:
     on_ground: bool
 
 
-def parse_initial(text: str) -> tuple[str, float, float]:
-    """``ground`` or ``air:ALT_M[:SPEED_M_S]`` -> (kind, alt_m, speed_m_s)."""
-    parts = (text or "ground").strip().lower().split(":")
-    if parts == ["ground"]:
-        return "ground", 0.0, 0.0
-    try:
-        if parts[0] == "air" and len(parts) in (2, 3):
-            alt, speed = float(parts[1]), float(parts[2]) if len(parts) == 3 else 0.0
-            if alt > 0.0 and speed >= 0.0 and math.isfinite(alt + speed):
-                return "air", alt, speed
-    except ValueError:
-        pass
-    raise PlantConfigError(f"initial {text!r}: expected 'ground' or 'air:ALT_M:SPEED_M_S' (ALT > 0)")
-
-
-def euler_to_q(phi: float, th: float, psi: float) -> tuple[float, float, float, float]:
-    """Z-Y-X Euler angles -> q_nb (Hamilton, scalar first, body -> NED)."""
-    cf, sf = math.cos(0.5 * phi), math.sin(0.5 * phi)
-    ct, st = math.cos(0.5 * th), math.sin(0.5 * th)
-    cp, sp = math.cos(0.5 * psi), math.sin(0.5 * psi)
-    return (cf * ct * cp + sf * st * sp, sf * ct * cp - cf * st * sp,
-            cf * st * cp + sf * ct * sp, cf * ct * sp - sf * st * cp)
-
-
-class _CaptureLogger(jsbsim.FGLogger):
-    """Collects JSBSim's log records so a load failure can be reported in one exception."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self.records: list[tuple[int, str]] = []
-        self._cur: list[str] = []
-        self._lvl = 0
-
-    def set_level(self, level) -> None:
-        self._lvl, self._cur = int(level), []
-
-    def file_location(self, filename, line) -> None:
-        self._cur.append(f"{filename}:{line}: ")
-
-    def message(self, message) -> None:
-        self._cur.append(message)
-
-    def format(self, fmt) -> None:
-        pass
-
-    def flush(self) -> None:
-        if self._cur and len(self.records) < 200:
-            self.records.append((self._lvl, "".join(self._cur).strip()))
-        self._cur = []
-
-
-class _RawReader:
-    """Cached JSBSim property nodes -> SI values (what the sensor models sample)."""
-
-    def __init__(self, fdm) -> None:
-        pm = fdm.get_property_manager()
-        g = lambda p: pm.get_node(p).get_double_value  # noqa: E731
-        self._a = (g("accelerations/a-pilot-x-ft_sec2"), g("accelerations/a-pilot-y-ft_sec2"),
-                   g("accelerations/a-pilot-z-ft_sec2"))
-        self._wi = (g("velocities/pi-rad_sec"), g("velocities/qi-rad_sec"), g("velocities/ri-rad_sec"))
-        self._w = (g("velocities/p-rad_sec"), g("velocities/q-rad_sec"), g("velocities/r-rad_sec"))
-        self._e = (g("attitude/phi-rad"), g("attitude/theta-rad"), g("attitude/psi-rad"))
-        self._pos = (g("position/lat-geod-deg"), g("position/long-gc-deg"), g("position/h-sl-meters"))
-        self._v = (g("velocities/v-north-fps"), g("velocities/v-east-fps"), g("velocities/v-down-fps"))
-        self._u, self._rho, self._vt = g("velocities/u-aero-fps"), g("atmosphere/rho-slugs_ft3"), g("velocities/vt-fps")
-        self._gear = (g("forces/fbx-gear-lbs"), g("forces/fby-gear-lbs"), g("forces/fbz-gear-lbs"))
-
-    def imu(self):
-        ax, ay, az = self._a
-        p, q, r = self._wi
-        return (ax() * FT, ay() * FT, az() * FT, p(), q(), r())
-
-    def euler(self):
-        a, b, c = self._e
-        return (a(), b(), c())
-
-    def alt_msl(self) -> float:
-        return self._pos[2]()
-
-    def u_air(self) -> float:
-        return self._u() * FT
-
-    def rho(self) -> float:
-        return self._rho() * 515.3788
-
-    def gps_state(self):
-        la, lo, h = self._pos
-        vn, ve, vd = self._v
-        return (la(), lo(), h(), vn() * FT, ve() * FT, vd() * FT)
-
-
 class Plant:
     """One JSBSim airframe with sensors and wind (see the module docstring)."""
 
@@ -187,7 +105,8 @@ class Plant:
         root = Path(cfg.model_root) if cfg.model_root else MODEL_ROOT
         self.info: ModelInfo = validate_model(root, cfg.airframe)
         if any(k in self._model_knobs for k in MASS_BALANCE_KNOBS):
-            root = self._patched_root(root)
+            self._tmp = tempfile.TemporaryDirectory(prefix="unicontrol-plant-")
+            root = patched_model_root(root, Path(self._tmp.name), cfg.airframe, self._model_knobs)
             self.info = validate_model(root, cfg.airframe)
         self.model_root = root
         self.output_names: tuple[str, ...] = self.info.outputs
@@ -196,39 +115,6 @@ class Plant:
         self.reset()
 
     # ---- construction helpers -------------------------------------------------------------
-    def _patched_root(self, root: Path) -> Path:
-        """JSBSim reads mass properties only from XML: copy the model and patch its mass balance."""
-        self._tmp = tempfile.TemporaryDirectory(prefix="unicontrol-plant-")
-        dst = Path(self._tmp.name)
-        for sub in ("aircraft", "systems", "engine"):
-            if (root / sub).is_dir():
-                shutil.copytree(root / sub, dst / sub)
-        afile = dst / "aircraft" / self.cfg.airframe / f"{self.cfg.airframe}.xml"
-        tree = ET.parse(afile)
-        patch_mass_balance(tree.getroot(), self._model_knobs, str(afile))
-        tree.write(afile)
-        return dst
-
-    def _load(self, root: Path):
-        old = jsbsim.get_logger()
-        cap = _CaptureLogger()
-        jsbsim.set_logger(cap)
-        try:
-            fdm = jsbsim.FGFDMExec(str(root))
-            fdm.set_debug_level(0)
-            fdm.disable_output()
-            fdm.set_dt(1.0 / self.cfg.physics_hz)  # before loading: components keep the dt they see
-            ok = fdm.load_model(self.cfg.airframe)
-        except jsbsim.BaseError as e:
-            raise PlantModelError(self.info.aircraft_file, f"JSBSim refused the model: {e}") from None
-        finally:
-            jsbsim.set_logger(old)
-        if not ok:
-            errs = "; ".join(m for lvl, m in cap.records if lvl >= 3) or "load_model returned False"
-            raise PlantModelError(self.info.aircraft_file, f"JSBSim could not load the model: {errs}")
-        check_properties(fdm, self.info)
-        return fdm
-
     def _setup(self) -> None:
         cfg, fdm = self.cfg, self._fdm
         ss = np.random.SeedSequence(int(cfg.seed))
@@ -408,11 +294,11 @@ class Plant:
     def reset(self) -> None:
         """Back to the initial state with the same seed: a fresh JSBSim instance (JSBSim's own
         reset leaves last-bit differences in its integrator state), so an identical run follows."""
-        self._fdm = self._load(self.model_root)
+        self._fdm = load_fdm(self.model_root, self.info, self.cfg.physics_hz)
         pm = self._fdm.get_property_manager()
         self._ctl = [pm.get_node(f"hil/control[{i}]").set_double_value for i in range(len(self.output_names))]
         self._armed_node = pm.get_node("hil/armed").set_double_value
-        self._raw = _RawReader(self._fdm)
+        self._raw = RawReader(self._fdm)
         self._run = self._fdm.run
         self.bad_actuator_values = 0
         self.trim = None

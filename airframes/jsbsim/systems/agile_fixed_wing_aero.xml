@@ -13,6 +13,9 @@
   <property value="1.0">params/thrust-scale</property>
   <property value="1.0">params/torque-scale</property>
   <property value="1.0">params/control-scale</property>  <!-- surface effectiveness knob -->
+  <property value="1.0">params/aileron-scale</property>   <!-- per-surface knobs -->
+  <property value="1.0">params/elevator-scale</property>
+  <property value="1.0">params/rudder-scale</property>
   <property value="1.0">params/slipstream-scale</property>
   <property value="1.0">params/drag-scale</property>  <!-- gear drag knob -->
   <property value="5e-05">params/rotor-inertia-kgm2</property>  <!-- [LF] -->
@@ -264,7 +267,7 @@
     </fcs_function>
     <!-- effective flow angle: atan2(n, u) [- downwash] + flap incidence change -->
     <fcs_function name="aero/strip/wing_ail_in_left/aeff-rad">
-      <function><sum><atan2><property>aero/strip/wing_ail_in_left/n-ms</property><property>aero/strip/wing_ail_in_left/u-ms</property></atan2><product><value>-1</value><property>params/control-scale</property><property>aero/flap/aileron-dalpha-rad</property></product></sum></function>
+      <function><sum><atan2><property>aero/strip/wing_ail_in_left/n-ms</property><property>aero/strip/wing_ail_in_left/u-ms</property></atan2><product><value>-1</value><property>params/control-scale</property><property>params/aileron-scale</property><property>aero/flap/aileron-dalpha-rad</property></product></sum></function>
     </fcs_function>
     <fcs_function name="aero/strip/wing_ail_in_left/sin-a">
       <function><sin><property>aero/strip/wing_ail_in_left/aeff-rad</property></sin></function>
@@ -320,7 +323,7 @@
     </fcs_function>
     <!-- effective flow angle: atan2(n, u) [- downwash] + flap incidence change -->
     <fcs_function name="aero/strip/wing_ail_in_right/aeff-rad">
-      <function><sum><atan2><property>aero/strip/wing_ail_in_right/n-ms</property><property>aero/strip/wing_ail_in_right/u-ms</property></atan2><product><value>1</value><property>params/control-scale</property><property>aero/flap/aileron-dalpha-rad</property></product></sum></function>
+      <function><sum><atan2><property>aero/strip/wing_ail_in_right/n-ms</property><property>aero/strip/wing_ail_in_right/u-ms</property></atan2><product><value>1</value><property>params/control-scale</property><property>params/aileron-scale</property><property>aero/flap/aileron-dalpha-rad</property></product></sum></function>
     </fcs_function>
     <fcs_function name="aero/strip/wing_ail_in_right/sin-a">
       <function><sin><property>aero/strip/wing_ail_in_right/aeff-rad</property></sin></function>
@@ -376,7 +379,7 @@
     </fcs_function>
     <!-- effective flow angle: atan2(n, u) [- downwash] + flap incidence change -->
     <fcs_function name="aero/strip/wing_outer_left/aeff-rad">
-      <function><sum><atan2><property>aero/strip/wing_outer_left/n-ms</property><property>aero/strip/wing_outer_left/u-ms</property></atan2><product><value>-1</value><property>params/control-scale</property><property>aero/flap/aileron-dalpha-rad</property></product></sum></function>
+      <function><sum><atan2><property>aero/strip/wing_outer_left/n-ms</property><property>aero/strip/wing_outer_left/u-ms</property></atan2><product><value>-1</value><property>params/control-scale</property><property>params/aileron-scale</property><property>aero/flap/aileron-dalpha-rad</property></product></sum></function>
     </fcs_function>
     <fcs_function name="aero/strip/wing_outer_left/sin-a">
       <function><sin><property>aero/strip/wing_outer_left/aeff-rad</property></sin></function>
@@ -432,7 +435,7 @@
     </fcs_function>
     <!-- effective flow angle: atan2(n, u) [- downwash] + flap incidence change -->
     <fcs_function name="aero/strip/wing_outer_right/aeff-rad">
-      <function><sum><atan2><property>aero/strip/wing_outer_right/n-ms</property><property>aero/strip/wing_outer_right/u-ms</property></atan2><product><value>1</value><property>params/control-scale</property><property>aero/flap/aileron-dalpha-rad</property></product></sum></function>
+      <function><sum><atan2><property>aero/strip/wing_outer_right/n-ms</property><property>aero/strip/wing_outer_right/u-ms</property></atan2><product><value>1</value><property>params/control-scale</property><property>params/aileron-scale</property><property>aero/flap/aileron-dalpha-rad</property></product></sum></function>
     </fcs_function>
     <fcs_function name="aero/strip/wing_outer_right/sin-a">
       <function><sin><property>aero/strip/wing_outer_right/aeff-rad</property></sin></function>
@@ -492,7 +495,7 @@
     </fcs_function>
     <!-- effective flow angle: atan2(n, u) [- downwash] + flap incidence change -->
     <fcs_function name="aero/strip/htail/aeff-rad">
-      <function><sum><atan2><property>aero/strip/htail/n-ms</property><property>aero/strip/htail/u-ms</property></atan2><product><value>-0.149</value><property>aero/strip/wing_downwash-cl</property></product><product><value>1</value><property>params/control-scale</property><property>aero/flap/elevator-dalpha-rad</property></product></sum></function>
+      <function><sum><atan2><property>aero/strip/htail/n-ms</property><property>aero/strip/htail/u-ms</property></atan2><product><value>-0.149</value><property>aero/strip/wing_downwash-cl</property></product><product><value>1</value><property>params/control-scale</property><property>params/elevator-scale</property><property>aero/flap/elevator-dalpha-rad</property></product></sum></function>
     </fcs_function>
     <fcs_function name="aero/strip/htail/sin-a">
       <function><sin><property>aero/strip/htail/aeff-rad</property></sin></function>
@@ -548,7 +551,7 @@
     </fcs_function>
     <!-- effective flow angle: atan2(n, u) [- downwash] + flap incidence change -->
     <fcs_function name="aero/strip/vtail/aeff-rad">
-      <function><sum><atan2><property>aero/strip/vtail/n-ms</property><property>aero/strip/vtail/u-ms</property></atan2><product><value>-1</value><property>params/control-scale</property><property>aero/flap/rudder-dalpha-rad</property></product></sum></function>
+      <function><sum><atan2><property>aero/strip/vtail/n-ms</property><property>aero/strip/vtail/u-ms</property></atan2><product><value>-1</value><property>params/control-scale</property><property>params/rudder-scale</property><property>aero/flap/rudder-dalpha-rad</property></product></sum></function>
     </fcs_function>
     <fcs_function name="aero/strip/vtail/sin-a">
       <function><sin><property>aero/strip/vtail/aeff-rad</property></sin></function>

@@ -149,7 +149,8 @@ def strip_xml(name, plane, r, area, kjet, co, flap, swirl=False) -> str:
         terms.append(f"<product>{val(-0.149)}{prop('aero/strip/wing_downwash-cl')}</product>")
     if flap:
         surf, sign, frac = flap
-        terms.append(f"<product>{val(sign * frac)}{prop('params/control-scale')}{prop(f'aero/flap/{surf}-dalpha-rad')}</product>")
+        terms.append(f"<product>{val(sign * frac)}{prop('params/control-scale')}{prop(f'params/{surf}-scale')}"
+                     f"{prop(f'aero/flap/{surf}-dalpha-rad')}</product>")
     out.append(fn(f"{b}/aeff-rad", "<sum>" + "".join(terms) + "</sum>" if len(terms) > 1 else terms[0],
                   "effective flow angle: atan2(n, u) [- downwash] + flap incidence change"))
     out.append(fn(f"{b}/sin-a", f"<sin>{prop(f'{b}/aeff-rad')}</sin>"))

@@ -1,0 +1,146 @@
+"""JSBSim access for plant/physics.py: loading a validated model with JSBSim's log captured,
+the mass-balance patch for the mass/inertia/CG knobs, cached property readers in SI units, and
+the small conversions (Z-Y-X Euler -> q_nb, the ``initial`` string)."""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import xml.etree.ElementTree as ET
+from pathlib import Path
+from typing import Mapping
+
+os.environ.setdefault("JSBSIM_DEBUG", "0")  # no banner / startup chatter
+import jsbsim  # noqa: E402
+
+from plant.model_check import ModelInfo, PlantModelError, check_properties  # noqa: E402
+from plant.params import PlantConfigError, patch_mass_balance  # noqa: E402
+
+FT = 0.3048
+
+
+def parse_initial(text: str) -> tuple[str, float, float]:
+    """``ground`` or ``air:ALT_M[:SPEED_M_S]`` -> (kind, alt_m, speed_m_s)."""
+    parts = (text or "ground").strip().lower().split(":")
+    if parts == ["ground"]:
+        return "ground", 0.0, 0.0
+    try:
+        if parts[0] == "air" and len(parts) in (2, 3):
+            alt, speed = float(parts[1]), float(parts[2]) if len(parts) == 3 else 0.0
+            if alt > 0.0 and speed >= 0.0 and math.isfinite(alt + speed):
+                return "air", alt, speed
+    except ValueError:
+        pass
+    raise PlantConfigError(f"initial {text!r}: expected 'ground' or 'air:ALT_M:SPEED_M_S' (ALT > 0)")
+
+
+def euler_to_q(phi: float, th: float, psi: float) -> tuple[float, float, float, float]:
+    """Z-Y-X Euler angles -> q_nb (Hamilton, scalar first, body -> NED)."""
+    cf, sf = math.cos(0.5 * phi), math.sin(0.5 * phi)
+    ct, st = math.cos(0.5 * th), math.sin(0.5 * th)
+    cp, sp = math.cos(0.5 * psi), math.sin(0.5 * psi)
+    return (cf * ct * cp + sf * st * sp, sf * ct * cp - cf * st * sp,
+            cf * st * cp + sf * ct * sp, cf * ct * sp - sf * st * cp)
+
+
+class _CaptureLogger(jsbsim.FGLogger):
+    """Collects JSBSim's log records so a load failure can be reported in one exception."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.records: list[tuple[int, str]] = []
+        self._cur: list[str] = []
+        self._lvl = 0
+
+    def set_level(self, level) -> None:
+        self._lvl, self._cur = int(level), []
+
+    def file_location(self, filename, line) -> None:
+        self._cur.append(f"{filename}:{line}: ")
+
+    def message(self, message) -> None:
+        self._cur.append(message)
+
+    def format(self, fmt) -> None:
+        pass
+
+    def flush(self) -> None:
+        if self._cur and len(self.records) < 200:
+            self.records.append((self._lvl, "".join(self._cur).strip()))
+        self._cur = []
+
+
+class RawReader:
+    """Cached JSBSim property nodes -> SI values (what the sensor models sample)."""
+
+    def __init__(self, fdm) -> None:
+        pm = fdm.get_property_manager()
+        g = lambda p: pm.get_node(p).get_double_value  # noqa: E731
+        self._a = (g("accelerations/a-pilot-x-ft_sec2"), g("accelerations/a-pilot-y-ft_sec2"),
+                   g("accelerations/a-pilot-z-ft_sec2"))
+        self._wi = (g("velocities/pi-rad_sec"), g("velocities/qi-rad_sec"), g("velocities/ri-rad_sec"))
+        self._w = (g("velocities/p-rad_sec"), g("velocities/q-rad_sec"), g("velocities/r-rad_sec"))
+        self._e = (g("attitude/phi-rad"), g("attitude/theta-rad"), g("attitude/psi-rad"))
+        self._pos = (g("position/lat-geod-deg"), g("position/long-gc-deg"), g("position/h-sl-meters"))
+        self._v = (g("velocities/v-north-fps"), g("velocities/v-east-fps"), g("velocities/v-down-fps"))
+        self._u, self._rho, self._vt = g("velocities/u-aero-fps"), g("atmosphere/rho-slugs_ft3"), g("velocities/vt-fps")
+        self._gear = (g("forces/fbx-gear-lbs"), g("forces/fby-gear-lbs"), g("forces/fbz-gear-lbs"))
+
+    def imu(self):
+        ax, ay, az = self._a
+        p, q, r = self._wi
+        return (ax() * FT, ay() * FT, az() * FT, p(), q(), r())
+
+    def euler(self):
+        a, b, c = self._e
+        return (a(), b(), c())
+
+    def alt_msl(self) -> float:
+        return self._pos[2]()
+
+    def u_air(self) -> float:
+        return self._u() * FT
+
+    def rho(self) -> float:
+        return self._rho() * 515.3788
+
+    def gps_state(self):
+        la, lo, h = self._pos
+        vn, ve, vd = self._v
+        return (la(), lo(), h(), vn() * FT, ve() * FT, vd() * FT)
+
+
+def patched_model_root(root: Path, dst: Path, airframe: str, knobs: Mapping[str, float]) -> Path:
+    """JSBSim reads mass properties only from XML: copy the model to ``dst`` and patch its mass
+    balance with the mass/inertia/CG knobs."""
+    for sub in ("aircraft", "systems", "engine"):
+        if (root / sub).is_dir():
+            shutil.copytree(root / sub, dst / sub)
+    afile = dst / "aircraft" / airframe / f"{airframe}.xml"
+    tree = ET.parse(afile)
+    patch_mass_balance(tree.getroot(), knobs, str(afile))
+    tree.write(afile)
+    return dst
+
+
+def load_fdm(root: Path, info: ModelInfo, physics_hz: float):
+    """A new FGFDMExec with the model loaded at ``1/physics_hz``; PlantModelError on failure."""
+    old = jsbsim.get_logger()
+    cap = _CaptureLogger()
+    jsbsim.set_logger(cap)
+    try:
+        fdm = jsbsim.FGFDMExec(str(root))
+        fdm.set_debug_level(0)
+        fdm.disable_output()
+        fdm.set_dt(1.0 / physics_hz)  # before loading: FCS components keep the dt they see
+        ok = fdm.load_model(info.name)
+    except jsbsim.BaseError as e:
+        raise PlantModelError(info.aircraft_file, f"JSBSim refused the model: {e}") from None
+    finally:
+        jsbsim.set_logger(old)
+    if not ok:
+        errs = "; ".join(m for lvl, m in cap.records if lvl >= 3) or "load_model returned False"
+        raise PlantModelError(info.aircraft_file, f"JSBSim could not load the model: {errs}")
+    check_properties(fdm, info)
+    return fdm
