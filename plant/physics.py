@@ -117,7 +117,7 @@ class Plant:
     # ---- construction helpers -------------------------------------------------------------
     def _setup(self) -> None:
         cfg, fdm = self.cfg, self._fdm
-        ss = np.random.SeedSequence(int(cfg.seed))
+        ss = np.random.SeedSequence(int(cfg.seed) % (1 << 64))
         s_sens, s_wind, s_jsb = ss.spawn(3)
         apply_property_knobs(fdm, cfg.airframe, self._model_knobs)
         self._wind = WindDriver(self._wind_spec, np.random.default_rng(s_wind), cfg.physics_hz)

@@ -18,7 +18,9 @@ sample held until the next (periods of 20/100 ms divide evenly into bridge perio
 
 Reproducibility: four numpy Generators spawned from one SeedSequence (IMU noise, biases,
 mag/baro noise, GPS); all draws happen at fixed steps (noise in blocks of 1000 steps), never on
-access, so how often a caller reads the sensors does not change the numbers.
+access, so how often a caller reads the sensors does not change the numbers. The IMU biases
+(turn-on bias + Gauss-Markov random walk, exact discretisation) advance once per block (1 s at
+1 kHz) and are held within it: the random-walk step per block is ~1e-4 of the white noise.
 """
 
 from __future__ import annotations
