@@ -112,12 +112,13 @@ class _Stop:
 
 
 def _announce(fields: dict, ready_file: str | None) -> None:
-    print("READY " + " ".join(f"{k}={v}" for k, v in fields.items()), flush=True)
+    """The ready file first (atomically), then the READY line: whichever a parent waits for, both exist."""
     if ready_file:
         tmp = ready_file + ".tmp"
         with open(tmp, "w") as f:
             json.dump(fields, f)
         os.replace(tmp, ready_file)
+    print("READY " + " ".join(f"{k}={v}" for k, v in fields.items()), flush=True)
 
 
 def main(argv=None) -> int:

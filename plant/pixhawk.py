@@ -30,6 +30,7 @@ touchdown), 5 Hold, 6 Terminate (outputs off, cannot re-arm), 7 Disarm; 0-3 fall
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, fields
 
 from pymavlink.dialects.v20 import common as mavlink
@@ -115,6 +116,7 @@ class SoftwarePixhawk:
         self._landed_since_us = None
         self._last_text_us: dict[str, int] = {}
         self._last_tick_us = 0
+        self.last_heartbeat_wall = time.monotonic()
         self._next_land_check_us = 0
         self.hil.send(M.MAVLink_heartbeat_message(M.MAV_TYPE_GENERIC, M.MAV_AUTOPILOT_PX4, 0, 0, 0, 3))
         self.hil.send(M.MAVLink_command_long_message(1, 0, M.MAV_CMD_SET_MESSAGE_INTERVAL, 0,
@@ -131,6 +133,11 @@ class SoftwarePixhawk:
     def send_all(self, msg) -> None:
         for link in self.links.values():
             link.send(msg)
+
+    def heartbeat_now(self) -> None:
+        """An extra HEARTBEAT on every link (mode/arming changes; wall-clock keep-alive in lockstep)."""
+        self.send_all(streams.b_heartbeat(self, self.now_us, None))
+        self.last_heartbeat_wall = time.monotonic()
 
     def statustext(self, text: str, severity: str = "info", key: str | None = None, every_s: float = 1.0) -> None:
         """Announce ``text`` on every link; with ``key``, at most once per ``every_s`` of simulation time."""
@@ -156,6 +163,8 @@ class SoftwarePixhawk:
                 msg = streams._BUILDERS[msg_id](self, self.now_us, est)
                 if msg is not None:
                     link.send(msg)
+                    if msg_id == streams.HEARTBEAT:
+                        self.last_heartbeat_wall = time.monotonic()
 
     def reset_stream_schedule(self) -> None:
         for ss in self.stream_sets.values():
@@ -211,7 +220,7 @@ class SoftwarePixhawk:
             if name in ("HOLD", "LAND"):
                 self._nav_reset_pending = True
             self._landed_since_us = None
-            self.send_all(streams.b_heartbeat(self, self.now_us, None))
+            self.heartbeat_now()
 
     def set_armed(self, armed: bool, reason: str = "") -> None:
         if armed == self.armed:
@@ -220,7 +229,7 @@ class SoftwarePixhawk:
         if not armed:
             self.failsafe = False
         self.statustext(("Armed" if armed else "Disarmed") + (f" by {reason}" if reason else ""))
-        self.send_all(streams.b_heartbeat(self, self.now_us, None))
+        self.heartbeat_now()
 
     # ------------------------------------------------------- HIL peer side
     def on_hil(self, msg) -> None:

@@ -118,9 +118,14 @@ class PixhawkLoop:
         while not should_stop():
             if end_us is not None and self.plant.time_us >= end_us:
                 break
-            if status is not None and time.monotonic() >= next_status:
-                next_status = time.monotonic() + status_every_s
+            wall = time.monotonic()
+            if status is not None and wall >= next_status:
+                next_status = wall + status_every_s
                 status(self)
+            if wall - self.px.last_heartbeat_wall > 1.0:
+                # simulation time crawls (lockstep with a slow sender, frozen start): keep peers such as
+                # MAVSDK, which time out after a few seconds without a HEARTBEAT, connected
+                self.px.heartbeat_now()
             if self.engaged:
                 if self.budget > 0:
                     self.step()

@@ -7,6 +7,7 @@ import math
 import threading
 
 import pytest
+from pymavlink.dialects.v20 import common as mavlink
 
 from plant.hil import HilBridge, run_hil
 from plant.link import MavlinkLink
@@ -138,3 +139,23 @@ def test_lockstep_timeout_is_bounded_logged_and_the_simulation_goes_on():
     assert srv.bridge.stats.lockstep_timeouts >= 1
     assert any("lockstep" in line for line in srv.logs)
     assert s0.time_usec < s1.time_usec
+
+
+def test_hil_state_quaternion_interval_follows_set_message_interval():
+    with HilServer() as srv:
+        peer = Px4SimClient(srv.port)
+        peer.hello(state_interval_us=20_000)  # 50 Hz
+        others: list = []
+        first = peer.recv_sensor(timeout_s=10.0)
+        peer.actuators([0.0] * 4, t_us=first.time_usec)
+        sensors = _lockstep_run(peer, 250, others=others)  # 1 s
+        n50 = sum(m.get_type() == "HIL_STATE_QUATERNION" for m in others)
+        peer.send(mavlink.MAVLink_command_long_message(1, 1, mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, 0,
+                                                       mavlink.MAVLINK_MSG_ID_HIL_STATE_QUATERNION, -1,
+                                                       0, 0, 0, 0, 0))
+        others.clear()
+        _lockstep_run(peer, 50, others=others)
+        _lockstep_run(peer, 250, others=(later := []))
+        peer.close()
+    assert abs(n50 - 50) <= 2
+    assert not any(m.get_type() == "HIL_STATE_QUATERNION" for m in later), "-1 stops the stream"

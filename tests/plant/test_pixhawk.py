@@ -163,3 +163,37 @@ def test_parameter_protocol_list_read_set_bytewise_and_bad_values():
         c.send(M.MAVLink_param_set_message(1, 1, b"EST_ERR_EN", _i2f(0), M.MAV_PARAM_TYPE_INT32))
         assert _f2i(_param(c, "EST_ERR_EN").param_value) == 0
         assert not loop.px.estimator.cfg.enabled
+
+
+def test_software_pixhawk_over_a_serial_pty_answers_commands():
+    import os
+    import select
+    import time
+
+    master, slave = os.openpty()
+    cfg = PlantConfig(airframe="quadrotor", seed=1)
+    loop = build_software_pixhawk(Plant(cfg), cfg, mavlink_url=f"serial:{os.ttyname(slave)}:921600", gcs_url=None,
+                                  lockstep=False, log=lambda s: None)
+    mav = M.MAVLink(None, srcSystem=255, srcComponent=190)
+    mav.robust_parsing = True
+    got = {}
+    try:
+        with run_in_thread(loop):
+            deadline = time.monotonic() + 20.0
+            sent = False
+            while time.monotonic() < deadline and not ("HEARTBEAT" in got and "COMMAND_ACK" in got):
+                if "HEARTBEAT" in got and not sent:
+                    os.write(master, M.MAVLink_command_long_message(
+                        1, 1, M.MAV_CMD_COMPONENT_ARM_DISARM, 0, 1, 0, 0, 0, 0, 0, 0).pack(mav))
+                    sent = True
+                if select.select([master], [], [], 0.2)[0]:
+                    for m in mav.parse_buffer(os.read(master, 65536)) or []:
+                        got[m.get_type()] = m
+    finally:
+        for link in loop.links:
+            link.close()
+        os.close(master)
+        os.close(slave)
+    assert got["HEARTBEAT"].autopilot == M.MAV_AUTOPILOT_PX4
+    assert got["COMMAND_ACK"].result == M.MAV_RESULT_ACCEPTED and loop.px.armed
+    assert "ATTITUDE" in got and "ODOMETRY" in got

@@ -1,0 +1,74 @@
+"""The EKF2 stand-in: latency, error statistics against the configured sigmas, reproducibility, frames."""
+
+from __future__ import annotations
+
+import math
+import statistics
+
+import pytest
+
+from plant.estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample, euler_from_q, quat_mul
+
+HOME = (45.5048, -73.5772, 30.0)
+
+
+def _truth(t_us: int, origin: LocalTangent) -> TruthSample:
+    """A vehicle flying north at 3 m/s, climbing 1 m/s, yawed 30 deg."""
+    t = t_us * 1e-6
+    lat, lon, alt = origin.to_geodetic(3.0 * t, 0.0, -1.0 * t)
+    yaw = math.radians(30.0)
+    return TruthSample(t_us, lat, lon, alt, (3.0, 0.0, -1.0), (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2)),
+                       (0.0, 0.0, 0.0), 3.2)
+
+
+def test_without_errors_the_estimate_is_the_truth_delayed():
+    origin = LocalTangent(*HOME)
+    est = Estimator(origin, EstimatorConfig(enabled=False, delay_s=0.005))
+    for k in range(1, 2001):
+        est.push(_truth(k * 1000, origin))
+    e = est.estimate(2_000_000)
+    assert e.time_us == 1_995_000
+    assert e.pos_ned_m == pytest.approx((3.0 * 1.995, 0.0, -1.995), abs=1e-6)
+    assert e.vel_ned_m_s == (3.0, 0.0, -1.0)
+    assert math.degrees(e.euler_rad()[2]) == pytest.approx(30.0)
+    vb = e.vel_body_m_s()  # body FRD: yawed 30 deg right, so the northward velocity has a -y component
+    assert vb == pytest.approx((3.0 * math.cos(math.radians(30)), -3.0 * math.sin(math.radians(30)), -1.0))
+    assert e.alt_msl_m == pytest.approx(HOME[2] + 1.995, abs=1e-6)
+
+
+def test_error_statistics_follow_the_configuration_and_the_seed():
+    origin = LocalTangent(*HOME)
+    cfg = EstimatorConfig(pos_ne_sd_m=0.5, pos_d_sd_m=0.3, pos_tau_s=0.2, vel_sd_m_s=0.1, vel_tau_s=0.2,
+                          tilt_sd_deg=0.5, yaw_sd_deg=2.0, att_tau_s=0.2, yaw_tau_s=0.2, rate_sd_rad_s=0.002)
+
+    def run(seed, n=200_000):
+        est = Estimator(origin, cfg, seed=seed)
+        en, ed, ev, eroll, eyaw, er = [], [], [], [], [], []
+        for k in range(1, n + 1):  # 200 s at 1 kHz by default
+            s = _truth(k * 1000, origin)
+            est.push(s)
+            if k % 50 == 0:
+                e = est.estimate(k * 1000)
+                tr = est.truth_at(k * 1000)
+                n, _, d = origin.to_ned(tr.lat_deg, tr.lon_deg, tr.alt_msl_m)
+                en.append(e.pos_ned_m[0] - n)
+                ed.append(e.pos_ned_m[2] - d)
+                ev.append(e.vel_ned_m_s[0] - tr.vel_ned_m_s[0])
+                dq = quat_mul(e.q_nb, (tr.q_nb[0], -tr.q_nb[1], -tr.q_nb[2], -tr.q_nb[3]))
+                r, _, y = euler_from_q(dq)
+                eroll.append(math.degrees(r))
+                eyaw.append(math.degrees(y))
+                er.append(e.omega_b_rad_s[0])
+        return en, ed, ev, eroll, eyaw, er
+
+    a = run(1)
+    en, ed, ev, eroll, eyaw, er = a
+    assert statistics.pstdev(en) == pytest.approx(0.5, rel=0.15)
+    assert statistics.pstdev(ed) == pytest.approx(0.3, rel=0.15)
+    assert statistics.pstdev(ev) == pytest.approx(0.1, rel=0.15)
+    assert statistics.pstdev(eroll) == pytest.approx(0.5, rel=0.15)
+    assert statistics.pstdev(eyaw) == pytest.approx(2.0, rel=0.15)
+    assert statistics.pstdev(er) == pytest.approx(0.002, rel=0.15)
+    assert abs(statistics.fmean(en)) < 0.1
+    assert run(1, 25_000)[0] == en[:500], "same seed, same errors"
+    assert run(2, 25_000)[0] != en[:500]
