@@ -105,10 +105,10 @@ def fly_mission(link, mission: Mission, airframe: Airframe, log: FlightLog, *, s
             if ev is None:
                 raise FlightAborted(f"state stream gap: no new state for {mission.state_timeout_s * 1000:.0f} ms")
             st = ev.state
-            if t_first is None:
-                t_first = t_prev = st.time_s
+            if t_first is None:  # the first state is acted on at once (a lockstep plant waits for us)
+                t_first = st.time_s
+                t_prev = st.time_s - 1.0 / mission.control_rate_hz
                 begin(0, st, None)
-                continue
             dt = st.time_s - t_prev
             if dt <= 0.0:
                 continue  # a repeated or reordered sample: nothing new to act on

@@ -64,7 +64,8 @@ def execute(setup: FlightSetup) -> int:
     exit_code = 1
     try:
         url = setup.connect or "udpin:127.0.0.1:0"
-        link = Session.open(url, tlog=str(out / "flight.tlog"), safe_controls=tuple(safe) + (0.0,) * (8 - len(safe)))
+        link = Session.open(url, tlog=str(out / "flight.tlog"), control_rate_hz=setup.rate_hz,
+                            safe_controls=tuple(safe) + (0.0,) * (8 - len(safe)))
         if setup.connect is None:
             port = link.transport.local_address[1]
             plant = SilPlant(af.name, port, seed=setup.seed, wind=setup.wind, initial=m.sil.initial,
