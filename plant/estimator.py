@@ -12,17 +12,27 @@ quantity      error model (defaults)                                  source of 
 ============  =====================================================  =========================
 latency       ``delay_s`` = 5 ms                                      AIRFRAME-FACTS §4 E: one
                                                                       IMU/prediction step, 4-10 ms
-position N,E  first-order Gauss-Markov, σ 0.5 m, τ 30 s               §4 E: 0.5-2 m; GPS
+position N,E  smooth drift, σ 0.5 m, τ 30 s                           §4 E: 0.5-2 m; GPS
                                                                       correlation time 30 s [GPSG]
-position D    Gauss-Markov, σ 0.3 m, τ 30 s                           assumed: baro+GPS fused
+position D    smooth drift, σ 0.3 m, τ 30 s                           assumed: baro+GPS fused
                                                                       height, a little tighter
-velocity NED  Gauss-Markov, σ 0.1 m/s, τ 1 s                          §4 E: 0.1-0.3 m/s
-roll, pitch   Gauss-Markov, σ 0.5 deg, τ 10 s                         §4 E: 0.5-1 deg
-yaw           Gauss-Markov, σ 2 deg, τ 30 s                           §4 E: 2-5 deg
-body rates    white, σ 0.002 rad/s per 4 ms tick                      gyro noise density
-                                                                      1.87e-4 rad/s/√Hz through
-                                                                      PX4's 30 Hz gyro filter
+velocity NED  the drift's own rate (σ ≈ 0.03 m/s) plus Gauss-Markov   §4 E: 0.1-0.3 m/s (low end:
+              σ 0.05 m/s, τ 0.5 s                                     [GPSS] velocity noise 0.05)
+roll, pitch   smoothed Gauss-Markov, σ 0.5 deg, τ 10 s                §4 E: 0.5-1 deg
+yaw           smoothed Gauss-Markov, σ 2 deg, τ 30 s                  §4 E: 2-5 deg
+body rates    white, σ 0.0013 rad/s per 4 ms tick                     gyro noise density
+                                                                      1.87e-4 rad/s/√Hz [IRIS]
+                                                                      × √(π/2 · 30 Hz): PX4's
+                                                                      gyro low-pass
 ============  =====================================================  =========================
+
+Like an EKF's, the errors are smooth and consistent, not white: the position error ``e_p`` is driven
+by a velocity-like Gauss-Markov process ``e_v`` (τ_v = τ/6), ``de_p/dt = e_v - e_p/τ``, with ``e_v``'s
+σ chosen so that ``e_p`` has the σ asked for (``var e_p = σ_v² τ² τ_v / (τ + τ_v)``); the reported
+velocity error is ``de_p/dt`` plus a small independent part — so the estimated velocity is the rate
+of the estimated position, and a controller holding the estimate still moves the real vehicle by the
+slow position error, as with EKF2. Attitude errors are Gauss-Markov processes passed through a 1 s
+first-order filter (input σ scaled so the output has the σ asked for).
 
 Gauss-Markov: ``e[k+1] = a e[k] + σ sqrt(1 - a²) w[k]``, ``a = exp(-Δt/τ)``, started from its
 stationary distribution. The processes advance on a fixed 250 Hz simulation-time tick, so the random
@@ -52,13 +62,13 @@ class EstimatorConfig:
     pos_ne_sd_m: float = 0.5
     pos_d_sd_m: float = 0.3
     pos_tau_s: float = 30.0
-    vel_sd_m_s: float = 0.1
-    vel_tau_s: float = 1.0
+    vel_sd_m_s: float = 0.05
+    vel_tau_s: float = 0.5
     tilt_sd_deg: float = 0.5
     yaw_sd_deg: float = 2.0
     att_tau_s: float = 10.0
     yaw_tau_s: float = 30.0
-    rate_sd_rad_s: float = 0.002
+    rate_sd_rad_s: float = 0.0013
 
 
 @dataclass
@@ -162,6 +172,37 @@ class _GaussMarkov:
         self.e = [self.a * x + self.b * g(0.0, 1.0) for x in self.e]
 
 
+class _Drift:
+    """Smooth position error with a consistent rate: e_v ~ GM(σ_v, τ/6), de_p/dt = e_v - e_p/τ."""
+
+    def __init__(self, rng: random.Random, sd: float, tau_s: float, n: int):
+        tau_v = tau_s / 6.0
+        sd_v = sd / (tau_s * math.sqrt(tau_v / (tau_s + tau_v))) if sd > 0 else 0.0
+        self.tau, self.dt = tau_s, TICK_US * 1e-6
+        self.v = _GaussMarkov(rng, sd_v, tau_v, n)
+        self.e = [rng.gauss(0.0, sd) if sd > 0 else 0.0 for _ in range(n)]
+        self.rate = [0.0] * n
+
+    def tick(self):
+        self.v.tick()
+        self.rate = [v - p / self.tau for v, p in zip(self.v.e, self.e)]
+        self.e = [p + r * self.dt for p, r in zip(self.e, self.rate)]
+
+
+class _Smoothed:
+    """A Gauss-Markov process through a first-order filter (time constant ``tau_f``), σ preserved."""
+
+    def __init__(self, rng: random.Random, sd: float, tau_s: float, n: int, tau_f: float = 1.0):
+        self.x = _GaussMarkov(rng, sd * math.sqrt((tau_s + tau_f) / tau_s), tau_s, n)
+        self.k = 1.0 - math.exp(-TICK_US * 1e-6 / tau_f)
+        self.e = [rng.gauss(0.0, sd) if sd > 0 else 0.0 for _ in range(n)]
+
+    def tick(self):
+        self.x.tick()
+        k = self.k
+        self.e = [y + k * (x - y) for x, y in zip(self.x.e, self.e)]
+
+
 class Estimator:
     """EKF2 stand-in: ``push(TruthSample)`` each HIL exchange, ``estimate(now_us)`` when streaming."""
 
@@ -176,11 +217,11 @@ class Estimator:
     def configure(self, cfg: EstimatorConfig) -> None:
         """(Re)build the error processes, e.g. after a parameter change."""
         self.cfg, r = cfg, self._rng
-        self._pos_ne = _GaussMarkov(r, cfg.pos_ne_sd_m, cfg.pos_tau_s, 2)
-        self._pos_d = _GaussMarkov(r, cfg.pos_d_sd_m, cfg.pos_tau_s, 1)
+        self._pos_ne = _Drift(r, cfg.pos_ne_sd_m, cfg.pos_tau_s, 2)
+        self._pos_d = _Drift(r, cfg.pos_d_sd_m, cfg.pos_tau_s, 1)
         self._vel = _GaussMarkov(r, cfg.vel_sd_m_s, cfg.vel_tau_s, 3)
-        self._tilt = _GaussMarkov(r, math.radians(cfg.tilt_sd_deg), cfg.att_tau_s, 2)
-        self._yaw = _GaussMarkov(r, math.radians(cfg.yaw_sd_deg), cfg.yaw_tau_s, 1)
+        self._tilt = _Smoothed(r, math.radians(cfg.tilt_sd_deg), cfg.att_tau_s, 2)
+        self._yaw = _Smoothed(r, math.radians(cfg.yaw_sd_deg), cfg.yaw_tau_s, 1)
         self._rate = [0.0, 0.0, 0.0]
 
     def push(self, s: TruthSample) -> None:
@@ -221,8 +262,9 @@ class Estimator:
         v, q, w = s.vel_ned_m_s, s.q_nb, s.omega_b_rad_s
         if self.cfg.enabled:
             pne, pd, ev = self._pos_ne.e, self._pos_d.e[0], self._vel.e
+            rne, rd = self._pos_ne.rate, self._pos_d.rate[0]
             n, e, d = n + pne[0], e + pne[1], d + pd
-            v = (v[0] + ev[0], v[1] + ev[1], v[2] + ev[2])
+            v = (v[0] + rne[0] + ev[0], v[1] + rne[1] + ev[1], v[2] + rd + ev[2])
             t = self._tilt.e
             q = quat_mul(quat_from_rotvec((t[0], t[1], self._yaw.e[0])), q)
             r = self._rate

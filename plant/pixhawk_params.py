@@ -50,14 +50,14 @@ PARAMS: tuple[ParamDef, ...] = (
     ParamDef("EST_DELAY", REAL32, 5.0, 0.0, 200.0, "Estimate latency [ms]"),
     ParamDef("EST_POS_NE_SD", REAL32, 0.5, 0.0, 20.0, "Horizontal position error sigma [m]"),
     ParamDef("EST_POS_D_SD", REAL32, 0.3, 0.0, 20.0, "Vertical position error sigma [m]"),
-    ParamDef("EST_POS_TAU", REAL32, 30.0, 0.01, 3600.0, "Position error correlation time [s]"),
-    ParamDef("EST_VEL_SD", REAL32, 0.1, 0.0, 5.0, "Velocity error sigma [m/s]"),
-    ParamDef("EST_VEL_TAU", REAL32, 1.0, 0.01, 3600.0, "Velocity error correlation time [s]"),
+    ParamDef("EST_POS_TAU", REAL32, 30.0, 0.06, 3600.0, "Position error correlation time [s]"),
+    ParamDef("EST_VEL_SD", REAL32, 0.05, 0.0, 5.0, "Velocity error sigma beyond the position drift's rate [m/s]"),
+    ParamDef("EST_VEL_TAU", REAL32, 0.5, 0.01, 3600.0, "Its correlation time [s]"),
     ParamDef("EST_TILT_SD", REAL32, 0.5, 0.0, 30.0, "Roll/pitch error sigma [deg]"),
     ParamDef("EST_YAW_SD", REAL32, 2.0, 0.0, 90.0, "Yaw error sigma [deg]"),
     ParamDef("EST_ATT_TAU", REAL32, 10.0, 0.01, 3600.0, "Roll/pitch error correlation time [s]"),
     ParamDef("EST_YAW_TAU", REAL32, 30.0, 0.01, 3600.0, "Yaw error correlation time [s]"),
-    ParamDef("EST_RATE_SD", REAL32, 0.002, 0.0, 1.0, "Body-rate white error sigma [rad/s]"),
+    ParamDef("EST_RATE_SD", REAL32, 0.0013, 0.0, 1.0, "Body-rate white error sigma [rad/s]"),
 )
 
 READ_ONLY = frozenset({"MAV_TYPE", "SIM_SENS_NOISE", "MAV_SYS_ID"})

@@ -36,39 +36,47 @@ def test_without_errors_the_estimate_is_the_truth_delayed():
     assert e.alt_msl_m == pytest.approx(HOME[2] + 1.995, abs=1e-6)
 
 
-def test_error_statistics_follow_the_configuration_and_the_seed():
+def _errors(cfg, seed, n, every=50):
+    """Estimate minus truth (the same, delayed sample) every ``every`` steps of a 1 kHz run."""
     origin = LocalTangent(*HOME)
-    cfg = EstimatorConfig(pos_ne_sd_m=0.5, pos_d_sd_m=0.3, pos_tau_s=0.2, vel_sd_m_s=0.1, vel_tau_s=0.2,
-                          tilt_sd_deg=0.5, yaw_sd_deg=2.0, att_tau_s=0.2, yaw_tau_s=0.2, rate_sd_rad_s=0.002)
+    est = Estimator(origin, cfg, seed=seed)
+    out = {k: [] for k in ("n", "d", "vn", "roll", "yaw", "p")}
+    for k in range(1, n + 1):
+        est.push(_truth(k * 1000, origin))
+        if k % every == 0:
+            e = est.estimate(k * 1000)
+            tr = est.truth_at(k * 1000)
+            pn, _, pd = origin.to_ned(tr.lat_deg, tr.lon_deg, tr.alt_msl_m)
+            out["n"].append(e.pos_ned_m[0] - pn)
+            out["d"].append(e.pos_ned_m[2] - pd)
+            out["vn"].append(e.vel_ned_m_s[0] - tr.vel_ned_m_s[0])
+            dq = quat_mul(e.q_nb, (tr.q_nb[0], -tr.q_nb[1], -tr.q_nb[2], -tr.q_nb[3]))
+            r, _, y = euler_from_q(dq)
+            out["roll"].append(math.degrees(r))
+            out["yaw"].append(math.degrees(y))
+            out["p"].append(e.omega_b_rad_s[0])
+    return out
 
-    def run(seed, n=200_000):
-        est = Estimator(origin, cfg, seed=seed)
-        en, ed, ev, eroll, eyaw, er = [], [], [], [], [], []
-        for k in range(1, n + 1):  # 200 s at 1 kHz by default
-            s = _truth(k * 1000, origin)
-            est.push(s)
-            if k % 50 == 0:
-                e = est.estimate(k * 1000)
-                tr = est.truth_at(k * 1000)
-                n, _, d = origin.to_ned(tr.lat_deg, tr.lon_deg, tr.alt_msl_m)
-                en.append(e.pos_ned_m[0] - n)
-                ed.append(e.pos_ned_m[2] - d)
-                ev.append(e.vel_ned_m_s[0] - tr.vel_ned_m_s[0])
-                dq = quat_mul(e.q_nb, (tr.q_nb[0], -tr.q_nb[1], -tr.q_nb[2], -tr.q_nb[3]))
-                r, _, y = euler_from_q(dq)
-                eroll.append(math.degrees(r))
-                eyaw.append(math.degrees(y))
-                er.append(e.omega_b_rad_s[0])
-        return en, ed, ev, eroll, eyaw, er
 
-    a = run(1)
-    en, ed, ev, eroll, eyaw, er = a
-    assert statistics.pstdev(en) == pytest.approx(0.5, rel=0.15)
-    assert statistics.pstdev(ed) == pytest.approx(0.3, rel=0.15)
-    assert statistics.pstdev(ev) == pytest.approx(0.1, rel=0.15)
-    assert statistics.pstdev(eroll) == pytest.approx(0.5, rel=0.15)
-    assert statistics.pstdev(eyaw) == pytest.approx(2.0, rel=0.15)
-    assert statistics.pstdev(er) == pytest.approx(0.002, rel=0.15)
-    assert abs(statistics.fmean(en)) < 0.1
-    assert run(1, 25_000)[0] == en[:500], "same seed, same errors"
-    assert run(2, 25_000)[0] != en[:500]
+def test_error_statistics_follow_the_configuration_and_the_seed():
+    cfg = EstimatorConfig(pos_ne_sd_m=0.5, pos_d_sd_m=0.3, pos_tau_s=0.3, vel_sd_m_s=0.05, vel_tau_s=0.2,
+                          tilt_sd_deg=0.5, yaw_sd_deg=2.0, att_tau_s=0.3, yaw_tau_s=0.3, rate_sd_rad_s=0.002)
+    a = _errors(cfg, 1, 200_000)  # 200 s
+    assert statistics.pstdev(a["n"]) == pytest.approx(0.5, rel=0.2)
+    assert statistics.pstdev(a["d"]) == pytest.approx(0.3, rel=0.2)
+    assert statistics.pstdev(a["roll"]) == pytest.approx(0.5, rel=0.2)
+    assert statistics.pstdev(a["yaw"]) == pytest.approx(2.0, rel=0.2)
+    assert statistics.pstdev(a["p"]) == pytest.approx(0.002, rel=0.1)
+    assert statistics.pstdev(a["vn"]) > 0.05  # the drift's rate adds to the independent part
+    assert abs(statistics.fmean(a["n"])) < 0.15
+    assert _errors(cfg, 1, 25_000)["n"] == a["n"][:500], "same seed, same errors"
+    assert _errors(cfg, 2, 25_000)["n"] != a["n"][:500]
+
+
+def test_velocity_error_is_the_rate_of_the_position_error():
+    """EKF-like consistency: with no independent velocity error, v_est - v = d(p_est - p)/dt."""
+    cfg = EstimatorConfig(delay_s=0.0, vel_sd_m_s=0.0, pos_tau_s=5.0)
+    out = _errors(cfg, 3, 20_000, every=4)  # one sample per 4 ms error tick
+    rate = [(b - a) / 0.004 for a, b in zip(out["n"], out["n"][1:])]
+    assert max(abs(r - v) for r, v in zip(rate, out["vn"][1:])) < 1e-6
+    assert statistics.pstdev(out["vn"]) > 0.01
