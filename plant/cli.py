@@ -36,7 +36,7 @@ import signal
 import sys
 import time
 
-from .pixhawk_params import PARAMS
+from .pixhawk_params import PARAMS, READ_ONLY, SENSOR_MIRRORS
 from .transport import TransportError
 
 PARAM_NAMES = {p.name for p in PARAMS}
@@ -88,6 +88,9 @@ def _split_sets(items):
         name, sep, value = item.partition("=")
         if not sep or not name:
             raise ValueError(f"--set {item!r}: expected NAME=VALUE")
+        if name in READ_ONLY:
+            hint = f" (set the plant knob {SENSOR_MIRRORS[name]})" if name in SENSOR_MIRRORS else ""
+            raise ValueError(f"--set {name}: read-only parameter{hint}")
         (params if name in PARAM_NAMES else plant_sets)[name] = _value(value)
     return params, plant_sets
 
@@ -197,7 +200,10 @@ def _run_pixhawk(args, plant, cfg, params, stop, log) -> int:
                      lockstep_fallbacks=loop.fallbacks, hil_lockstep_timeouts=loop.bridge.stats.lockstep_timeouts)
         if not args.quiet and sys.stderr.isatty():
             sys.stderr.write("\n")
-        print("STATS " + json.dumps(stats), flush=True)
+        try:
+            print("STATS " + json.dumps(stats), flush=True)
+        except BrokenPipeError:  # the parent stopped reading
+            pass
         for link in loop.links:
             link.close()
     return 0

@@ -6,7 +6,8 @@ software Pixhawk in-process (:class:`plant.link.InProcessLink`). Per exchange it
 1. steps the physics ``steps_per_exchange`` times (the HIL period ``dt``, 4 ms by default as
    px4-jsbsim-bridge; 1 ms for the software Pixhawk),
 2. sends HIL_GPS when the GPS produced a fix during the period, HIL_STATE_QUATERNION (truth) when its
-   interval is due (200 Hz by default; the peer sets it with SET_MESSAGE_INTERVAL), then HIL_SENSOR
+   interval is due (200 Hz by default; the peer sets it with SET_MESSAGE_INTERVAL, or asks for one
+   with REQUEST_MESSAGE; other commands are answered UNSUPPORTED), then HIL_SENSOR
    (``id`` 0, ``time_usec`` = simulation time, ``fields_updated`` = the OR of the sensor updates
    during the period, bits as PX4's simulator_mavlink reads them: accel 0x7, gyro 0x38, mag 0x1C0,
    abs_pressure 0x200, diff_pressure 0x400, pressure_alt 0x800, temperature 0x1000),
@@ -133,16 +134,20 @@ class HilBridge:
             self._on_actuators(msg)
         elif mid == mavlink.MAVLINK_MSG_ID_HEARTBEAT:
             self.peer_heartbeat = True
-        elif mid == mavlink.MAVLINK_MSG_ID_COMMAND_LONG and msg.command == mavlink.MAV_CMD_SET_MESSAGE_INTERVAL:
-            result = mavlink.MAV_RESULT_UNSUPPORTED
-            if int(msg.param1) == HIL_STATE_ID:
+        elif mid == mavlink.MAVLINK_MSG_ID_COMMAND_LONG:
+            result, send_state = mavlink.MAV_RESULT_UNSUPPORTED, False
+            if msg.command == mavlink.MAV_CMD_SET_MESSAGE_INTERVAL and int(msg.param1) == HIL_STATE_ID:
                 iv = msg.param2
                 self.state_interval_us = (DEFAULT_STATE_INTERVAL_US if iv == 0 else
                                           -1 if iv < 0 else max(1, int(iv)))
                 self._next_state_us = self.plant.time_us
                 result = mavlink.MAV_RESULT_ACCEPTED
+            elif msg.command == mavlink.MAV_CMD_REQUEST_MESSAGE and int(msg.param1) == HIL_STATE_ID:
+                result, send_state = mavlink.MAV_RESULT_ACCEPTED, True
             self.link.send(mavlink.MAVLink_command_ack_message(msg.command, result, 0, 0,
                                                                msg.get_srcSystem(), msg.get_srcComponent()))
+            if send_state:
+                self.link.send(self.state_message(self.plant.time_us))
         else:
             self.stats.other_msgs += 1
 

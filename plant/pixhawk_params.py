@@ -46,6 +46,14 @@ PARAMS: tuple[ParamDef, ...] = (
     ParamDef("SIM_LOCKSTEP_DT", REAL32, 5.0, 1.0, 100.0,
              "Lockstep: simulation ms per actuator message when its time_usec gives no period"),
     ParamDef("SIM_SENS_NOISE", INT32, 1, 0, 1, "Sensor noise on (set at start, read only)"),
+    # the plant's sensor knobs, read only here: set them at start with --set (plant/sensors.py names)
+    ParamDef("SIM_GYRO_ND", REAL32, 1.8665e-4, 0.0, 1.0, "gyro_noise_density [rad/s/sqrt(Hz)] (read only)"),
+    ParamDef("SIM_ACC_ND", REAL32, 1.86e-3, 0.0, 10.0, "accel_noise_density [m/s^2/sqrt(Hz)] (read only)"),
+    ParamDef("SIM_MAG_ND", REAL32, 4e-4, 0.0, 1.0, "mag_noise_density [gauss/sqrt(Hz)] (read only)"),
+    ParamDef("SIM_BARO_PA", REAL32, 1.0, 0.0, 1000.0, "baro_noise_pa [Pa] (read only)"),
+    ParamDef("SIM_GPS_HZ", REAL32, 10.0, 0.0, 1000.0, "gps_hz [Hz] (read only)"),
+    ParamDef("SIM_GPS_POS_M", REAL32, 0.8, 0.0, 100.0, "gps_pos_noise_m [m] (read only)"),
+    ParamDef("SIM_GPS_DELAY", REAL32, 0.11, 0.0, 10.0, "gps_delay_s [s] (read only)"),
     ParamDef("EST_ERR_EN", INT32, 1, 0, 1, "Estimate errors on (0: truth delayed by EST_DELAY only)"),
     ParamDef("EST_DELAY", REAL32, 5.0, 0.0, 200.0, "Estimate latency [ms]"),
     ParamDef("EST_POS_NE_SD", REAL32, 0.5, 0.0, 20.0, "Horizontal position error sigma [m]"),
@@ -60,7 +68,17 @@ PARAMS: tuple[ParamDef, ...] = (
     ParamDef("EST_RATE_SD", REAL32, 0.0013, 0.0, 1.0, "Body-rate white error sigma [rad/s]"),
 )
 
-READ_ONLY = frozenset({"MAV_TYPE", "SIM_SENS_NOISE", "MAV_SYS_ID"})
+SENSOR_MIRRORS = {"SIM_GYRO_ND": "gyro_noise_density", "SIM_ACC_ND": "accel_noise_density",
+                  "SIM_MAG_ND": "mag_noise_density", "SIM_BARO_PA": "baro_noise_pa", "SIM_GPS_HZ": "gps_hz",
+                  "SIM_GPS_POS_M": "gps_pos_noise_m", "SIM_GPS_DELAY": "gps_delay_s"}
+READ_ONLY = frozenset({"MAV_TYPE", "SIM_SENS_NOISE", "MAV_SYS_ID"} | set(SENSOR_MIRRORS))
+
+
+def sensor_mirrors(sensor_cfg) -> dict[str, float]:
+    """Values of the read-only SIM_* sensor parameters from the plant's sensor configuration."""
+    if sensor_cfg is None:
+        return {}
+    return {p: float(getattr(sensor_cfg, k)) for p, k in SENSOR_MIRRORS.items() if hasattr(sensor_cfg, k)}
 
 
 def encode_value(value: float, ptype: int) -> float:

@@ -187,7 +187,10 @@ def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.
     from .pixhawk_streams import GCS_DEFAULT_HZ, ONBOARD_DEFAULT_HZ
     from .transport import open_transport
 
+    from .pixhawk_params import sensor_mirrors
     af = load_airframe_toml(cfg.airframe)
+    # the plant's sensor knobs as read-only parameters (plant._sensor_cfg: plant/physics.py)
+    params = {**sensor_mirrors(getattr(plant, "_sensor_cfg", None)), **(params or {})}
     bridge_end, px_end = InProcessLink.pair()
     bridge = HilBridge(plant, bridge_end, steps_per_exchange=1, log=log)
     px = SoftwarePixhawk(airframe=cfg.airframe, kind=af["airframe"]["kind"], mav_type=int(af["airframe"]["mav_type"]),

@@ -30,7 +30,7 @@ def test_pixhawk_process_ready_file_parameters_bad_input_and_sigterm(tmp_path):
     client = MavClient()
     proc, ready = start_plant("--airframe", "quadrotor", "--mavlink", f"udpout:127.0.0.1:{client.port}",
                               "--gcs", "udpin:127.0.0.1:0", "--ready-file", str(ready_file), "--realtime",
-                              "--set", "COM_OF_LOSS_T=0.5")
+                              "--set", "COM_OF_LOSS_T=0.5", "--set", "gyro_noise_density=0.0005")
     try:
         assert ready["mode"] == "pixhawk" and ready["mavlink"] == f"udpout:127.0.0.1:{client.port}"
         info = json.loads(ready_file.read_text())
@@ -41,6 +41,12 @@ def test_pixhawk_process_ready_file_parameters_bad_input_and_sigterm(tmp_path):
         client.send(M.MAVLink_param_request_read_message(1, 1, b"COM_OF_LOSS_T", -1))
         pv = client.recv("PARAM_VALUE", 5.0, cond=lambda m: m.param_id == "COM_OF_LOSS_T")
         assert pv.param_value == pytest.approx(0.5)  # --set NAME=VALUE reached the Pixhawk parameter
+        client.send(M.MAVLink_param_request_read_message(1, 1, b"SIM_GYRO_ND", -1))
+        pv = client.recv("PARAM_VALUE", 5.0, cond=lambda m: m.param_id == "SIM_GYRO_ND")
+        assert pv.param_value == pytest.approx(0.0005)  # a plant knob, mirrored read-only
+        client.send(M.MAVLink_param_set_message(1, 1, b"SIM_GYRO_ND", 0.1, M.MAV_PARAM_TYPE_REAL32))
+        pv = client.recv("PARAM_VALUE", 5.0, cond=lambda m: m.param_id == "SIM_GYRO_ND")
+        assert pv.param_value == pytest.approx(0.0005) and client.saw_text("read only")
         client.conn.write(b"\xfd\x09\x00\x00\x00\xff\xbe\x4c\x00\x00" + b"\x01" * 20)  # broken frame
         client.conn.write(os.urandom(300))
         ack = client.command(M.MAV_CMD_DO_SET_SERVO, 1, 1500)
@@ -82,6 +88,7 @@ def test_hil_process_serves_a_px4_like_peer_and_stops_on_sigint():
     (["--airframe", "quadrotor", "--mavlink", "carrier-pigeon:1"], ["carrier-pigeon", "scheme"]),
     (["--airframe", "quadrotor", "--set", "COM_OF_LOSS_T=-1"], ["COM_OF_LOSS_T"]),
     (["--airframe", "quadrotor", "--set", "novalue"], ["novalue"]),
+    (["--airframe", "quadrotor", "--set", "SIM_GPS_HZ=5"], ["read-only", "gps_hz"]),
 ])
 def test_bad_command_lines_exit_2_with_a_message(args, words):
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))

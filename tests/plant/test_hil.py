@@ -156,6 +156,13 @@ def test_hil_state_quaternion_interval_follows_set_message_interval():
         others.clear()
         _lockstep_run(peer, 50, others=others)
         _lockstep_run(peer, 250, others=(later := []))
+        peer.send(mavlink.MAVLink_command_long_message(1, 1, mavlink.MAV_CMD_REQUEST_MESSAGE, 0,
+                                                       mavlink.MAVLINK_MSG_ID_HIL_STATE_QUATERNION, 0, 0, 0, 0, 0, 0))
+        peer.send(mavlink.MAVLink_command_long_message(1, 1, mavlink.MAV_CMD_DO_SET_SERVO, 0, 1, 1500, 0, 0, 0, 0, 0))
+        _lockstep_run(peer, 5, others=(asked := []))
         peer.close()
+    acks = {m.command: m.result for m in asked if m.get_type() == "COMMAND_ACK"}
+    assert acks == {mavlink.MAV_CMD_REQUEST_MESSAGE: 0, mavlink.MAV_CMD_DO_SET_SERVO: mavlink.MAV_RESULT_UNSUPPORTED}
+    assert sum(m.get_type() == "HIL_STATE_QUATERNION" for m in asked) == 1
     assert abs(n50 - 50) <= 2
     assert not any(m.get_type() == "HIL_STATE_QUATERNION" for m in later), "-1 stops the stream"
