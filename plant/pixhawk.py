@@ -37,8 +37,9 @@ from pymavlink.dialects.v20 import common as mavlink
 
 from . import pixhawk_streams as streams
 from .estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample
+from .pixhawk_commands import CommandHandler
 from .pixhawk_nav import LandDetector, make_nav
-from .pixhawk_params import (OBL_DISARM, OBL_HOLD, OBL_TERMINATE, ParamStore)
+from .pixhawk_params import OBL_DISARM, OBL_HOLD, OBL_TERMINATE, ParamStore, estimator_config
 
 M = mavlink
 MODES = {"MANUAL": (1, 0), "ALTCTL": (2, 0), "POSCTL": (3, 0), "OFFBOARD": (6, 0), "STABILIZED": (7, 0),
@@ -99,7 +100,7 @@ class SoftwarePixhawk:
         overrides = {"MAV_TYPE": mav_type, "SIM_SENS_NOISE": int(sensor_noise), "MAV_SYS_ID": system_id}
         overrides.update(params or {})
         self.params = ParamStore(overrides, on_change=self._param_changed)
-        self._param_changed("EST_ERR_EN", self.params["EST_ERR_EN"])
+        self.estimator.configure(estimator_config(self.params))
         self.nav = make_nav(airframe, kind, self.output_names)
         self.multicopter = hasattr(self.nav, "B_inv")
         self.landing = LandDetector(self.multicopter, landed=not in_air)
@@ -121,8 +122,7 @@ class SoftwarePixhawk:
         self.hil.send(M.MAVLink_heartbeat_message(M.MAV_TYPE_GENERIC, M.MAV_AUTOPILOT_PX4, 0, 0, 0, 3))
         self.hil.send(M.MAVLink_command_long_message(1, 0, M.MAV_CMD_SET_MESSAGE_INTERVAL, 0,
                                                      M.MAVLINK_MSG_ID_HIL_STATE_QUATERNION, 1000, 0, 0, 0, 0, 0))
-        from . import pixhawk_commands  # noqa: E402 (circular: the handler module uses this class)
-        self.commands = pixhawk_commands.CommandHandler(self)
+        self.commands = CommandHandler(self)
 
     # ----------------------------------------------------------------- links
     def add_link(self, name: str, link, default_hz: dict) -> None:
@@ -328,10 +328,4 @@ class SoftwarePixhawk:
 
     def _param_changed(self, name: str, value: float) -> None:
         if name.startswith("EST_") and hasattr(self, "params"):
-            p = self.params
-            self.estimator.configure(EstimatorConfig(
-                enabled=bool(p.get_int("EST_ERR_EN")), delay_s=p["EST_DELAY"] * 1e-3,
-                pos_ne_sd_m=p["EST_POS_NE_SD"], pos_d_sd_m=p["EST_POS_D_SD"], pos_tau_s=p["EST_POS_TAU"],
-                vel_sd_m_s=p["EST_VEL_SD"], vel_tau_s=p["EST_VEL_TAU"], tilt_sd_deg=p["EST_TILT_SD"],
-                yaw_sd_deg=p["EST_YAW_SD"], att_tau_s=p["EST_ATT_TAU"], yaw_tau_s=p["EST_YAW_TAU"],
-                rate_sd_rad_s=p["EST_RATE_SD"]))
+            self.estimator.configure(estimator_config(self.params))

@@ -143,3 +143,14 @@ class ParamStore:
         return mavlink.MAVLink_param_value_message(
             name.encode(), encode_value(self.values[name], d.ptype), d.ptype, len(self.order),
             self.order.index(name))
+
+
+def estimator_config(p: "ParamStore"):
+    """The EST_* parameters as a :class:`plant.estimator.EstimatorConfig`."""
+    from .estimator import EstimatorConfig
+    return EstimatorConfig(
+        enabled=bool(p.get_int("EST_ERR_EN")), delay_s=p["EST_DELAY"] * 1e-3,
+        pos_ne_sd_m=p["EST_POS_NE_SD"], pos_d_sd_m=p["EST_POS_D_SD"], pos_tau_s=p["EST_POS_TAU"],
+        vel_sd_m_s=p["EST_VEL_SD"], vel_tau_s=p["EST_VEL_TAU"], tilt_sd_deg=p["EST_TILT_SD"],
+        yaw_sd_deg=p["EST_YAW_SD"], att_tau_s=p["EST_ATT_TAU"], yaw_tau_s=p["EST_YAW_TAU"],
+        rate_sd_rad_s=p["EST_RATE_SD"])

@@ -85,11 +85,14 @@ def test_offboard_loss_in_lockstep_falls_back_to_real_time_and_fails_safe_within
         assert c.command(M.MAV_CMD_DO_SET_MODE, CUSTOM, 6, 0).result == M.MAV_RESULT_ACCEPTED
         z0 = _tick(c, [0.0] * 4).z
         for _ in range(300):  # 1.5 s of simulation at 50 % throttle (hover is ~42 %), answering every state
-            od = _tick(c, [0.5] * 4)
+            c.actuators([0.5] * 4)
+            att = c.recv("ATTITUDE", 10.0)  # sent at the period's end, just before its ODOMETRY
+            od = c.recv("ODOMETRY", 10.0)
         assert z0 - od.z > 1.0, "the quad climbs"
-        last_state = c.recv("ATTITUDE", 5.0)
-        c.actuators([0.5] * 4)  # the last setpoint, at last_state's time; then the offboard goes silent
-        t_last_ms = last_state.time_boot_ms
+        # the world waits at att's time for the next actuator message: the last one, handled at that time;
+        # then the offboard goes silent
+        c.actuators([0.5] * 4)
+        t_last_ms = att.time_boot_ms
         before = None
         while True:
             m = c.recv(["ATTITUDE", "STATUSTEXT"], 10.0)
@@ -100,7 +103,7 @@ def test_offboard_loss_in_lockstep_falls_back_to_real_time_and_fails_safe_within
                 before = m.time_boot_ms
         after = c.recv("ATTITUDE", 5.0).time_boot_ms
         assert "Land" in m.text
-        assert before - t_last_ms <= 1000 + 5, "no failsafe before COM_OF_LOSS_T"
+        assert before - t_last_ms <= 1000 + 1, "no failsafe before COM_OF_LOSS_T"
         assert after - t_last_ms <= 1100, "failsafe within COM_OF_LOSS_T + 0.1 s (simulation time)"
         assert 1.0 < loop.px.stats.last_offboard_gap_s <= 1.1
         assert c.recv("HEARTBEAT", 5.0, cond=lambda h: h.custom_mode == LAND) is not None
