@@ -12,16 +12,22 @@ software Pixhawk.
 lockstep when PX4 asks for it) or ``--hil serial:DEVICE:BAUD`` (HITL, real time).
 
 ``--set NAME=VALUE`` sets a software-Pixhawk parameter when NAME is one (e.g. ``COM_OF_LOSS_T``,
-``EST_POS_NE_SD``; see plant/pixhawk_params.py), otherwise a plant parameter (model mismatch).
+``EST_POS_NE_SD``; see plant/pixhawk_params.py), otherwise a plant parameter (model mismatch,
+sensor knobs: plant/params.py, plant/sensors.py).
+
+``--lockstep`` (default in pixhawk mode): real time until the first SET_ACTUATOR_CONTROL_TARGET,
+then one control period per actuator message (from the messages' control-clock stamps, else
+SIM_LOCKSTEP_DT = 5 ms), back to real time when the next one is 0.5 s late; ``--frozen-start``
+holds the world until the first one instead (bit-reproducible runs). See plant/pixhawk_runner.py.
 
 Starting it from another process on free ports: the parent binds its own UDP port (port 0) and
 passes ``--mavlink udpout:127.0.0.1:PORT``; the plant sends from a free port of its own and answers
 whoever writes to it. ``udpin:127.0.0.1:0`` and ``tcp:127.0.0.1:0`` bind free ports here. When the
 links are open the plant prints one line on stdout::
 
-    READY mode=pixhawk mavlink=udpout:127.0.0.1:14540 mavlink_local_port=43122 gcs=... gcs_local_port=...
+    READY mode=pixhawk airframe=quadrotor mavlink=udpout:127.0.0.1:14540 mavlink_local_port=43122 gcs=... gcs_local_port=...
 
-(HIL mode: ``READY mode=hil hil=tcp:127.0.0.1:4560 hil_port=4560``) and, with ``--ready-file PATH``,
+(HIL mode: ``READY mode=hil airframe=... hil=tcp:127.0.0.1:4560 hil_port=4560``) and, with ``--ready-file PATH``,
 writes the same fields as JSON to PATH (atomically). SIGINT/SIGTERM stop it cleanly; the last stdout
 line is ``STATS {json}`` (counters, including bad input). A one-line status goes to stderr every
 second (``--quiet`` silences it).
@@ -43,7 +49,8 @@ PARAM_NAMES = {p.name for p in PARAMS}
 
 
 def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="unicontrol-plant", description=__doc__.split("\n\n")[0],
+    head, _, rest = __doc__.partition("\n\n")
+    p = argparse.ArgumentParser(prog="unicontrol-plant", description=head, epilog=rest.replace("``", ""),
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--airframe", required=True, help="airframe name (airframes/NAME.toml)")
     p.add_argument("--mode", choices=("pixhawk", "hil"), default="pixhawk")
@@ -58,7 +65,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="lockstep: hold the world until the first actuator message (bit-reproducible runs)")
     p.add_argument("--wind", default="none", help="wind spec passed to the plant")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE")
+    p.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
+                   help="a software-Pixhawk parameter (COM_OF_LOSS_T, EST_*, ...) or a plant knob")
     p.add_argument("--initial", default="ground", help="ground | air:ALT_M:SPEED_M_S")
     p.add_argument("--physics-hz", type=float, default=1000.0)
     p.add_argument("--no-noise", action="store_true", help="sensors without noise")
