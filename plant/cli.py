@@ -72,6 +72,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--no-noise", action="store_true", help="sensors without noise")
     p.add_argument("--home", default="45.5048,-73.5772,30.0", help="LAT,LON,ALT_M of home")
     p.add_argument("--hil-dt-ms", type=float, default=4.0, help="hil mode: simulation ms per HIL_SENSOR")
+    p.add_argument("--exchange-ms", type=float, default=5.0,
+                   help="pixhawk mode: simulation ms per in-process HIL exchange (default 5 = one 200 Hz control "
+                        "period; the software Pixhawk's estimate needs no 1 kHz IMU, the physics still runs at "
+                        "--physics-hz)")
     p.add_argument("--hil-channels", default="", help="hil mode: comma list of output functions per channel")
     p.add_argument("--sysid", type=int, default=1)
     p.add_argument("--duration", type=float, default=None, help="stop after this much simulation time [s]")
@@ -183,8 +187,10 @@ def _status_writer(quiet: bool):
 def _run_pixhawk(args, plant, cfg, params, stop, log) -> int:
     from .pixhawk_runner import build_software_pixhawk
     gcs = None if args.gcs.lower() == "none" else args.gcs
+    exchange_steps = max(1, int(round(args.exchange_ms * args.physics_hz / 1000.0)))
     loop = build_software_pixhawk(plant, cfg, mavlink_url=args.mavlink, gcs_url=gcs, lockstep=args.lockstep,
-                                  params=params, frozen_start=args.frozen_start, system_id=args.sysid, log=log)
+                                  params=params, frozen_start=args.frozen_start, system_id=args.sysid, log=log,
+                                  exchange_steps=exchange_steps)
     fields = {"mode": "pixhawk", "airframe": args.airframe}
     for name, link in loop.px.links.items():
         fields[name if name == "gcs" else "mavlink"] = link.transport.url

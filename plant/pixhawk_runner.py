@@ -178,8 +178,13 @@ class PixhawkLoop:
 def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.0.0.1:14540",
                            gcs_url: str | None = "udpout:127.0.0.1:14550", lockstep: bool = True,
                            realtime_factor: float = 1.0, params: dict | None = None, frozen_start: bool = False,
-                           lockstep_wait_s: float = 0.5, system_id: int = 1, log=print) -> PixhawkLoop:
-    """Wire plant → HilBridge (1 physics step per exchange) → SoftwarePixhawk → MAVLink links."""
+                           lockstep_wait_s: float = 0.5, system_id: int = 1, log=print,
+                           exchange_steps: int = 1) -> PixhawkLoop:
+    """Wire plant → HilBridge (``exchange_steps`` physics steps per exchange) → SoftwarePixhawk → MAVLink links.
+
+    The software Pixhawk's estimate is truth + error, so it needs no IMU at the physics rate: the CLI
+    exchanges once per control period (5 physics steps at 1 kHz), which removes most of the per-step
+    message cost. A lockstep period must then be a whole number of exchanges."""
     from .hil import HilBridge
     from .link import MavlinkLink
     from .pixhawk import SoftwarePixhawk
@@ -192,7 +197,7 @@ def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.
     # the plant's sensor knobs as read-only parameters (plant._sensor_cfg: plant/physics.py)
     params = {**sensor_mirrors(getattr(plant, "_sensor_cfg", None)), **(params or {})}
     bridge_end, px_end = InProcessLink.pair()
-    bridge = HilBridge(plant, bridge_end, steps_per_exchange=1, log=log)
+    bridge = HilBridge(plant, bridge_end, steps_per_exchange=exchange_steps, log=log)
     px = SoftwarePixhawk(airframe=cfg.airframe, kind=af["airframe"]["kind"], mav_type=int(af["airframe"]["mav_type"]),
                          output_names=plant.output_names, hil_link=px_end,
                          home=(cfg.home_lat_deg, cfg.home_lon_deg, cfg.home_alt_m),

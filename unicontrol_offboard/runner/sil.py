@@ -31,7 +31,7 @@ class SilPlant:
         self.cmd = [sys.executable, "-m", "plant", "--airframe", airframe, "--mode", "pixhawk",
                     "--mavlink", f"udpout:127.0.0.1:{mavlink_port}",
                     "--gcs", gcs_url or f"udpout:127.0.0.1:{free_udp_port()}",
-                    "--lockstep" if lockstep else "--realtime",
+                    *(["--lockstep", "--frozen-start"] if lockstep else ["--realtime"]),
                     "--seed", str(seed), "--wind", wind, "--initial", initial]
         if physics_hz:
             self.cmd += ["--physics-hz", str(physics_hz)]
