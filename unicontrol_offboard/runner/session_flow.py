@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..airframe import Airframe
-from ..link.errors import LinkError
+from ..link.errors import LinkError, VehicleTimeout
 from ..link.session import Session
 from ..missions.loader import Mission
 from .csvlog import FlightLog
@@ -49,6 +49,31 @@ def _confirm(link, setup: FlightSetup) -> bool:
     return answer.strip().lower() in ("y", "yes")
 
 
+class SilPlantExited(RuntimeError):
+    """The embedded plant exited before the link came up (exit status 2: it refused its options)."""
+
+    def __init__(self, returncode: int | None, output: str):
+        self.returncode, self.output = returncode, output.strip()
+        super().__init__(f"the SIL plant exited (status {returncode})" + (f": {self.output}" if self.output else ""))
+
+
+def _connect(link, plant: SilPlant | None, timeout_s: float):
+    """Wait for the vehicle's HEARTBEAT; with the embedded plant, stop waiting as soon as it has exited (e.g.
+    a bad --wind or --plant-set, which it refuses at once with exit status 2)."""
+    if plant is None:
+        return link.connect(timeout_s=timeout_s)
+    deadline = time.monotonic() + timeout_s
+    while True:
+        remaining = deadline - time.monotonic()
+        try:
+            return link.connect(timeout_s=max(0.0, min(0.2, remaining)))
+        except VehicleTimeout:
+            if not plant.alive():
+                raise SilPlantExited(plant.proc.returncode, plant.output_tail()) from None
+            if remaining <= 0.2:
+                raise VehicleTimeout(link.url, timeout_s, "the SIL plant runs but sends nothing") from None
+
+
 def execute(setup: FlightSetup) -> int:
     m, af = setup.mission, setup.airframe
     out = setup.log_dir
@@ -73,7 +98,7 @@ def execute(setup: FlightSetup) -> int:
                              physics_hz=m.sil.physics_hz, sensor_noise=m.sil.sensor_noise).start()
             extra["sil"] = {"seed": setup.seed, "wind": setup.wind, "initial": m.sil.initial,
                             "plant_set": setup.plant_set, "plant_command": " ".join(plant.cmd)}
-        link.connect(timeout_s=setup.timeout_s)
+        _connect(link, plant, setup.timeout_s)
         status.event(f"connected: {link.vehicle}")
         link.request_streams(rate_hz=setup.rate_hz)
         if setup.connect is not None and not _confirm(link, setup):
@@ -93,6 +118,11 @@ def execute(setup: FlightSetup) -> int:
         result.abort_reason = "interrupted (SIGINT/SIGTERM)"
         status.event("interrupted: leaving offboard, closing logs")
         exit_code = 130
+    except SilPlantExited as exc:
+        result.abort_reason = str(exc)
+        print(f"unicontrol: error: {exc}", file=sys.stderr)
+        if exc.returncode == 2:
+            exit_code = 2  # the plant refused its options (--wind, --plant-set, mission [sil]): bad input
     except LinkError as exc:
         result.abort_reason = f"link: {exc}"
         status.event(f"unicontrol: {exc}")
@@ -120,6 +150,6 @@ def execute(setup: FlightSetup) -> int:
     if not setup.quiet:
         print(summary_table(report))
         print(f"log: {out / 'flight.csv'}  tlog: {out / 'flight.tlog'}  report: {out / 'report.json'}")
-    if exit_code == 130:
-        return 130
+    if exit_code in (2, 130):
+        return exit_code
     return 0 if report["passed"] else 1

@@ -46,7 +46,7 @@ class SilPlant:
     def start(self) -> "SilPlant":
         if self.log_path is not None:
             self.log_path.parent.mkdir(parents=True, exist_ok=True)
-            self._log = open(self.log_path, "wb")
+            self._log = open(self.log_path, "w+b")  # read back by output_tail()
         else:
             self._log = tempfile.TemporaryFile()
         root = Path(__file__).resolve().parent.parent.parent
