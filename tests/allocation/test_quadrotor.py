@@ -96,7 +96,13 @@ def test_yaw_sacrificed_first_thrust_roll_pitch_kept(quad):
     assert any(res.saturated_flags)
 
 
-def test_roll_pitch_scaled_together_keeping_thrust(quad):
+@pytest.fixture
+def quad_thrust_first():
+    return make_allocator(airframe("quadrotor"), airmode=False)
+
+
+def test_roll_pitch_scaled_together_keeping_thrust(quad_thrust_first):
+    quad = quad_thrust_first
     af = quad.airframe
     f, m = weight(af), (3.0, 1.5, 0.0)  # beyond the roll/pitch authority at hover thrust
     res = quad.allocate(f, m, ZERO, 0.005)
@@ -106,7 +112,8 @@ def test_roll_pitch_scaled_together_keeping_thrust(quad):
     assert 0 < mx < 3.0 and my / mx == pytest.approx(0.5, rel=1e-9)  # direction kept
 
 
-def test_thrust_limits_idle_and_max(quad):
+def test_thrust_limits_idle_and_max(quad_thrust_first):
+    quad = quad_thrust_first
     af = quad.airframe
     lo = quad.allocate(0.0, ZERO, ZERO, 0.005)
     assert all(u == pytest.approx(af.propeller.idle_rpm) for u in lo.signals)
@@ -135,3 +142,33 @@ def test_axis_priority_is_data():
     for bad in (((1,), (0,), (2, 3)), ((0,), (1, 2)), ((0,), (1, 1), (2, 3))):
         with pytest.raises(ValueError):
             make_allocator(af, axis_priority=bad)
+
+
+def test_airmode_lowers_thrust_at_the_top_to_keep_roll():
+    """Default air mode: at full thrust a roll demand is met by lowering the collective (as PX4's mixer)."""
+    af = airframe("quadrotor")
+    quad = make_allocator(af)
+    keep = make_allocator(af, airmode=False)
+    m = (0.6, 0.0, 0.0)
+    a, k = quad.allocate(af.fc_max_n, m, ZERO, 0.005), keep.allocate(af.fc_max_n, m, ZERO, 0.005)
+    assert k.achieved_moment[0] == pytest.approx(0.0, abs=1e-9)  # thrust-first: no differential left
+    assert a.achieved_moment[0] == pytest.approx(0.6, rel=1e-6)  # air mode: the roll moment is achieved
+    # by the least thrust reduction: rotors 2, 3 (−y) stay at max, 1 and 4 drop by m_x / (2 · 0.1626 m)
+    assert a.achieved_force == pytest.approx(af.fc_max_n - 0.6 / 0.1626, rel=1e-6)
+    assert all(0.0 <= u <= 1.0 for u in a.normalized)
+
+
+def test_airmode_raises_thrust_at_the_bottom_and_keeps_direction():
+    af = airframe("quadrotor")
+    quad = make_allocator(af)
+    m = (0.4, -0.2, 0.0)
+    res = quad.allocate(0.0, m, ZERO, 0.005)  # e.g. inverted in a flip: f_c = 0
+    mx, my, _ = res.achieved_moment
+    assert mx == pytest.approx(0.4, rel=1e-6) and my / mx == pytest.approx(-0.5, rel=1e-6)
+    idle_force = 4 * af.propeller.k_t() * af.propeller.idle_rpm ** 2
+    assert res.achieved_force > idle_force  # raised above the idle minimum
+    # an impossible roll demand is scaled, never exceeding the limits, direction kept
+    res = quad.allocate(0.0, (50.0, 25.0, 0.0), ZERO, 0.005)
+    mx, my, _ = res.achieved_moment
+    assert 0.0 < mx < 50.0 and my / mx == pytest.approx(0.5, rel=1e-6)
+    assert all(0.0 <= u <= 1.0 for u in res.normalized)

@@ -20,6 +20,12 @@ Strategy (ours; in the spirit of PX4's sequential desaturation, written from its
 Because ``B`` is square, ``x`` is unique for a wrench, so this is the exact lexicographic optimum of
 "keep the higher-priority axes, then as much of the next group as fits (in its commanded direction)".
 The achieved wrench ``B x`` is returned by the caller beside the commanded one.
+
+**Air mode** (option; in the spirit of PX4's multicopter mixer, which gives roll and pitch precedence
+over collective thrust): when the roll/pitch group does not fit at the commanded force, the force may be
+moved within its interval — lowered at the top, raised at the bottom — by the least amount that lets the
+largest share α of the roll/pitch moment fit. A quadrotor finishing a flip commands full thrust to stop
+its fall; with the force kept at maximum it would have no differential thrust left to stop its roll.
 """
 
 from __future__ import annotations
@@ -80,7 +86,7 @@ def sequential_desaturation(binv_rows: Sequence[Sequence[float]], w: Sequence[fl
                             lo: Sequence[float], hi: Sequence[float],
                             priority: tuple[tuple[int, ...], ...] = DEFAULT_AXIS_PRIORITY,
                             x: Sequence[float] | None = None, f_interval: tuple[float, float] | None = None,
-                            ) -> tuple[tuple[float, ...], bool]:
+                            airmode: bool = False) -> tuple[tuple[float, ...], bool]:
     """``(x, limited)``: the allocation of ``w`` within ``[lo, hi]`` by the strategy above.
 
     ``binv_rows[i]`` is row ``i`` of ``B⁻¹`` (``binv_rows[i][a]``: variable ``i`` for a unit wrench on
@@ -100,8 +106,9 @@ def sequential_desaturation(binv_rows: Sequence[Sequence[float]], w: Sequence[fl
     if f_lo > f_hi:  # no force keeps every actuator in its box: clip (cannot happen for sane data)
         return tuple([a if xi < a else b if xi > b else xi for xi, a, b in zip(x, lo, hi)]), True
     f = f_lo if w0 < f_lo else f_hi if w0 > f_hi else w0
-    xs = [r[0] * f for r in binv_rows]
-    for group in priority[1:]:
+    c0 = [r[0] for r in binv_rows]
+    xs = [ci * f for ci in c0]
+    for gi, group in enumerate(priority[1:]):
         if len(group) == 1:
             a = group[0]
             wa = w[a]
@@ -115,10 +122,56 @@ def sequential_desaturation(binv_rows: Sequence[Sequence[float]], w: Sequence[fl
         else:
             d = [sum([r[a] * w[a] for a in group]) for r in binv_rows]
         alpha = max_step(xs, d, lo, hi)
+        if airmode and gi == 0 and alpha < 1.0:
+            alpha, f_new = _shift_force(c0, d, lo, hi, f, f_lo, f_hi, alpha)
+            xs = [xi + ci * (f_new - f) for xi, ci in zip(xs, c0)]
+            f = f_new
         if alpha > 0.0:
             xs = [xi + alpha * di for xi, di in zip(xs, d)]
     # round-off can leave a variable a hair outside its box
     return tuple([a if xi < a else b if xi > b else xi for xi, a, b in zip(xs, lo, hi)]), True
+
+
+def _force_interval_at(c0, d, lo, hi, alpha, f_min, f_max) -> tuple[float, float]:
+    """Forces ``F ∈ [f_min, f_max]`` with ``lo ≤ F c0 + α d ≤ hi`` (empty: lower > upper)."""
+    a_lo, a_hi = f_min, f_max
+    for ci, di, a, b in zip(c0, d, lo, hi):
+        u, v = a - alpha * di, b - alpha * di
+        if ci > 0.0:
+            t, s = u / ci, v / ci
+        elif ci < 0.0:
+            t, s = v / ci, u / ci
+        elif u > 0.0 or v < 0.0:
+            return 1.0, 0.0
+        else:
+            continue
+        if t > a_lo:
+            a_lo = t
+        if s < a_hi:
+            a_hi = s
+    return a_lo, a_hi
+
+
+def _shift_force(c0, d, lo, hi, f, f_min, f_max, alpha0, iterations: int = 20) -> tuple[float, float]:
+    """Air mode: the largest ``α ∈ [α0, 1]`` for which some force in ``[f_min, f_max]`` fits, and the such
+    force nearest to ``f``. Feasibility is monotone in α (the set of (α, F) is convex and holds (α0, f)),
+    so bisection finds it."""
+    def nearest(a):
+        lo_f, hi_f = _force_interval_at(c0, d, lo, hi, a, f_min, f_max)
+        return None if lo_f > hi_f else (lo_f if f < lo_f else hi_f if f > hi_f else f)
+
+    g = nearest(1.0)
+    if g is not None:
+        return 1.0, g
+    a_ok, a_bad = alpha0, 1.0
+    for _ in range(iterations):
+        mid = 0.5 * (a_ok + a_bad)
+        if nearest(mid) is not None:
+            a_ok = mid
+        else:
+            a_bad = mid
+    g = nearest(a_ok)
+    return (a_ok, g) if g is not None else (alpha0, f)
 
 
 def at_limit_flags(x: Sequence[float], lo: Sequence[float], hi: Sequence[float],

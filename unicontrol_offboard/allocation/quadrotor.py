@@ -26,7 +26,9 @@ def effectiveness(geom: Geometry, prop: Propeller, op: OperatingPoint) -> Matrix
 class QuadrotorAllocator(SquareAllocator):
     kind = "quadrotor"
 
-    def __init__(self, airframe: Airframe, axis_priority=None):
+    def __init__(self, airframe: Airframe, axis_priority=None, airmode: bool = True):
+        """``airmode`` (on by default; ``False`` keeps thrust first): see :mod:`.desaturation` — thrust may rise to keep roll/pitch authority."""
+        self.airmode = airmode
         require_structure(airframe, self.kind, 4, 0, False)
         p = airframe.propeller
         self.geometry = make_geometry(airframe)

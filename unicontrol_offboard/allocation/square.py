@@ -20,6 +20,8 @@ class SquareAllocator(Allocator):
 
     constant_effectiveness = False
 
+    airmode = False  # desaturation.py "air mode": raise the force to keep roll/pitch authority
+
     def __init__(self, airframe: Airframe, axis_priority=None):
         super().__init__(airframe, axis_priority)
         if self.n != 4:
@@ -103,5 +105,6 @@ class SquareAllocator(Allocator):
                 for i in self._force_only:  # only decoupled force outputs at/over a limit: clip them
                     x[i] = lo[i] if x[i] < lo[i] else hi[i] if x[i] > hi[i] else x[i]
                 return tuple(x), at_limit_flags(x, lo, hi), None
-        x, _ = sequential_desaturation(self.inverse_rows(op), w, lo, hi, self.axis_priority, x, self._f_interval)
+        x, _ = sequential_desaturation(self.inverse_rows(op), w, lo, hi, self.axis_priority, x, self._f_interval,
+                                       airmode=self.airmode)
         return x, at_limit_flags(x, lo, hi), None
