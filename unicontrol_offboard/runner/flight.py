@@ -161,5 +161,9 @@ def fly_mission(link, mission: Mission, airframe: Airframe, log: FlightLog, *, s
         res.abort_reason = exc.reason
         exc.result = res
         raise
+    except KeyboardInterrupt as exc:  # SIGINT, or SIGTERM turned into one by the CLI: keep what was flown
+        res.abort_reason = "interrupted (SIGINT/SIGTERM)"
+        exc.result = res
+        raise
     finally:
         res.wall_time_s = time.perf_counter() - wall0

@@ -114,7 +114,8 @@ def execute(setup: FlightSetup) -> int:
         except FlightAborted as exc:
             result = exc.result
             status.event(f"aborted: {exc.reason}")
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
+        result = getattr(exc, "result", result)  # the partial flight, when it was interrupted in the air
         result.abort_reason = "interrupted (SIGINT/SIGTERM)"
         status.event("interrupted: leaving offboard, closing logs")
         exit_code = 130
