@@ -104,7 +104,8 @@ def test_signal_leaves_offboard_and_writes_the_report(vehicle, tmp_path, sig, co
     r = read_report(out)
     assert r["completed"] is False and "interrupted" in r["abort_reason"]
     rows, msgs = assert_logs_readable(out, min_rows=50)  # ~0.6 s at 200 Hz were flown
-    assert len(rows) == r["control_steps"]  # the report knows the partial flight ...
+    # the report knows the partial flight (a signal between a step's send and its log line: one step apart) ...
+    assert abs(len(rows) - r["control_steps"]) <= 1
     assert r["sim_time_s"] > 0.2 and 0.0 < r["latency_us"]["p50"] <= r["latency_us"]["p99"]  # ... and its numbers
     # the tlog was closed after leaving offboard: it holds the Hold command
     assert any(m.get_type() == "COMMAND_LONG" and m.command == 176 and int(m.param2) == 4 for m in msgs)

@@ -60,6 +60,12 @@ def run(args: argparse.Namespace) -> int:
         airframe = load_airframe(mission.airframe)
     except (MissionError, AirframeError) as exc:
         raise UsageError(str(exc)) from None
+    if args.connect is not None:
+        sil_only = [o for o, given in (("--realtime", args.realtime), ("--seed", args.seed is not None),
+                                       ("--wind", args.wind is not None), ("--plant-set", bool(args.plant_set)))
+                    if given]
+        if sil_only:  # silently ignoring them would fly a real vehicle in conditions the user did not ask for
+            raise UsageError(f"{', '.join(sil_only)}: only for the embedded SIL, not with --connect")
     if args.rate is not None and not 10.0 <= args.rate <= 1000.0:
         raise UsageError("--rate must be in [10, 1000] Hz")
     sets = dict(mission.sil.plant_set)

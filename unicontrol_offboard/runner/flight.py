@@ -133,9 +133,6 @@ def fly_mission(link, mission: Mission, airframe: Airframe, log: FlightLog, *, s
                 raise FlightAborted(f"non-finite value: {exc}") from None
             sent_ns = link.send_actuators(u)
             lat_us = (sent_ns - ev.arrival_ns) / 1000.0
-            res.latencies_us.append(lat_us)
-            res.dt_s.append(dt)
-            res.steps += 1
             line = getattr(seg, "line", None)
             if line is not None:
                 last_heading = math.degrees(line.heading_rad)
@@ -147,6 +144,9 @@ def fly_mission(link, mission: Mission, airframe: Airframe, log: FlightLog, *, s
             for phys, norm, sat in zip(a.signals, u, a.saturated_flags):
                 row += [phys, norm, int(sat)]
             log.append(row)
+            res.latencies_us.append(lat_us)  # counted once logged: the report's steps are the CSV's rows
+            res.dt_s.append(dt)
+            res.steps += 1
             res.sim_time_s = t_rel
             res.wall_time_s = time.perf_counter() - wall0
             if status.tty:
