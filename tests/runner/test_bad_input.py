@@ -5,6 +5,8 @@ refuses (``--wind``, ``--plant-set``) end the run with exit 2 and the plant's ow
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
 from .helpers import run_fly, write_mission
@@ -57,8 +59,6 @@ def test_bad_sil_option_exit_2_with_the_reason(tmp_path, args, needle):
     proc = run_fly(mission, "--log-dir", tmp_path / "out", "--timeout", "30", *args)
     assert_usage_error(proc, needle)
     if (tmp_path / "out" / "report.json").exists():
-        import json
-
         r = json.loads((tmp_path / "out" / "report.json").read_text())
         assert r["completed"] is False and needle in r["abort_reason"]
 
