@@ -34,7 +34,7 @@ def flip_segment(name):
     return m, seg
 
 
-@pytest.mark.parametrize("name,duration", [("quad_rolling_flip_case1", 1.0), ("quad_rolling_flip_case2", 0.75)])
+@pytest.mark.parametrize("name,duration", [("quad_rolling_flip_case1", 0.88), ("quad_rolling_flip_case2", 0.75)])
 def test_flip_profile(name, duration):
     m, seg = flip_segment(name)
     assert seg.duration == pytest.approx(duration, abs=0.06)
@@ -127,8 +127,8 @@ BASE = (MISSIONS_DIR / "quad_rolling_flip_case1.toml").read_text()
 
 @pytest.mark.parametrize("mutate,key", [
     (lambda s: s.replace('airframe = "quadrotor"', 'airframe = "blimp"'), "mission.airframe"),
-    (lambda s: s.replace("max_rate_deg_s = 450.0", "max_rate_deg_s = \"fast\""), "segment[1].max_rate_deg_s"),
-    (lambda s: s.replace("max_rate_deg_s = 450.0\n", ""), "segment[1].max_rate_deg_s"),
+    (lambda s: s.replace("max_rate_deg_s = 500.0", "max_rate_deg_s = \"fast\""), "segment[1].max_rate_deg_s"),
+    (lambda s: s.replace("max_rate_deg_s = 500.0\n", ""), "segment[1].max_rate_deg_s"),
     (lambda s: s.replace('kind = "rolling_flip"', 'kind = "loop"'), "segment[1].kind"),
     (lambda s: s.replace("maneuver = true\n", "maneuver = true\nwobble = 1\n"), "segment[1].wobble"),
     (lambda s: s.replace("[sil]\n", "[sil]\ncolour = 1\n"), "sil.colour"),
