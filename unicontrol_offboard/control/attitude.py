@@ -30,13 +30,17 @@ def attitude_error(q: Quat, q_ref_aug: Quat) -> Vec3:
     return (s * d1, s * d2, s * d3)
 
 
+def _omega_ref_body(c_bi: Mat3, c_ri: Mat3, omega_ref_r: Vec3) -> Vec3:
+    """C_bi C_ri^T ω_r^ref: the reference rate resolved in the body frame (Eq. 14)."""
+    if omega_ref_r[0] or omega_ref_r[1] or omega_ref_r[2]:
+        return matvec(c_bi, mat_t_vec(c_ri, omega_ref_r))
+    return omega_ref_r
+
+
 def control_moment(inertia: Mat3, k_ap: Mat3, k_ad: Mat3, mu: float, e_b: Vec3, c_bi: Mat3, c_ri: Mat3,
                    omega_b: Vec3, omega_ref_r: Vec3) -> Vec3:
     """Eq. (14): m_c = I (K_ap e_b + K_ad (C_bi C_ri^T ω_r^ref − ω_b)) + μ (ω_b × I ω_b)."""
-    if omega_ref_r[0] or omega_ref_r[1] or omega_ref_r[2]:
-        w_ref_b = matvec(c_bi, mat_t_vec(c_ri, omega_ref_r))
-    else:
-        w_ref_b = omega_ref_r
+    w_ref_b = _omega_ref_body(c_bi, c_ri, omega_ref_r)
     dw = (w_ref_b[0] - omega_b[0], w_ref_b[1] - omega_b[1], w_ref_b[2] - omega_b[2])
     p = matvec(k_ap, e_b)
     d = matvec(k_ad, dw)
@@ -53,10 +57,7 @@ def control_moment(inertia: Mat3, k_ap: Mat3, k_ad: Mat3, mu: float, e_b: Vec3, 
 def control_moment_diagonal(i_diag: Vec3, kp: Vec3, kd: Vec3, mu: float, e_b: Vec3, c_bi: Mat3, c_ri: Mat3,
                             omega_b: Vec3, omega_ref_r: Vec3) -> Vec3:
     """Eq. (14) for diagonal I, K_ap and K_ad (all of our airframes): the same law, elementwise."""
-    if omega_ref_r[0] or omega_ref_r[1] or omega_ref_r[2]:
-        w_ref_b = matvec(c_bi, mat_t_vec(c_ri, omega_ref_r))
-    else:
-        w_ref_b = omega_ref_r
+    w_ref_b = _omega_ref_body(c_bi, c_ri, omega_ref_r)
     wx, wy, wz = omega_b
     ix, iy, iz = i_diag
     mx = ix * (kp[0] * e_b[0] + kd[0] * (w_ref_b[0] - wx))

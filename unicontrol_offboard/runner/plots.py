@@ -24,37 +24,28 @@ def plot_flight(arrays: dict, output_names: tuple[str, ...], out_dir: Path, titl
     tt = t - t0
     paths = []
 
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 7))
-    for i, (ax, lab) in enumerate(zip(axes, ("north x (m)", "east y (m)", "down z (m)"))):
-        ax.plot(tt, arrays["p_i"][:, i], label="estimate")
-        ax.plot(tt, arrays["p_ref"][:, i], "--", label="reference")
-        ax.set_ylabel(lab)
-        ax.grid(True, alpha=0.3)
-    axes[0].legend(loc="best")
-    axes[0].set_title(f"{title}: position")
-    axes[-1].set_xlabel("time from maneuver start (s)")
-    p = out_dir / "position.png"
-    fig.tight_layout()
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    paths.append(p)
+    def three_axes(name: str, labels, series) -> Path:
+        """One figure of three stacked axes; ``series``: (data N×3, line style, legend label)."""
+        fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 7))
+        for i, (ax, lab) in enumerate(zip(axes, labels)):
+            for data, style, label in series:
+                ax.plot(tt, data[:, i], style, label=label)
+            ax.set_ylabel(lab)
+            ax.grid(True, alpha=0.3)
+        axes[0].legend(loc="best")
+        axes[0].set_title(f"{title}: {name}")
+        axes[-1].set_xlabel("time from maneuver start (s)")
+        path = out_dir / f"{name}.png"
+        fig.tight_layout()
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        return path
 
-    e, er, ea = euler_deg(arrays["q"]), euler_deg(arrays["q_ref"]), euler_deg(arrays["q_aug"])
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7, 7))
-    for i, (ax, lab) in enumerate(zip(axes, ("roll φ (°)", "pitch θ (°)", "yaw ψ (°)"))):
-        ax.plot(tt, e[:, i], label="estimate")
-        ax.plot(tt, er[:, i], "--", label="reference")
-        ax.plot(tt, ea[:, i], ":", label="augmented reference")
-        ax.set_ylabel(lab)
-        ax.grid(True, alpha=0.3)
-    axes[0].legend(loc="best")
-    axes[0].set_title(f"{title}: attitude")
-    axes[-1].set_xlabel("time from maneuver start (s)")
-    p = out_dir / "attitude.png"
-    fig.tight_layout()
-    fig.savefig(p, dpi=110)
-    plt.close(fig)
-    paths.append(p)
+    paths.append(three_axes("position", ("north x (m)", "east y (m)", "down z (m)"),
+                            [(arrays["p_i"], "-", "estimate"), (arrays["p_ref"], "--", "reference")]))
+    paths.append(three_axes("attitude", ("roll φ (°)", "pitch θ (°)", "yaw ψ (°)"),
+                            [(euler_deg(arrays["q"]), "-", "estimate"), (euler_deg(arrays["q_ref"]), "--", "reference"),
+                             (euler_deg(arrays["q_aug"]), ":", "augmented reference")]))
 
     fig, ax = plt.subplots(1, 1, figsize=(7, 3.5))
     for i, n in enumerate(output_names):
