@@ -78,6 +78,7 @@ def test_offboard_refused_until_a_setpoint_stream_runs():
         assert c.saw_text("Offboard")
         c.actuators([0.0] * 4)
         c.recv("HEARTBEAT")
+        c.actuators([0.0] * 4)  # a stream: the last setpoint is fresh however long the heartbeat took
         ack = c.command(M.MAV_CMD_DO_SET_MODE, M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, 6, 0)
         assert ack.result == M.MAV_RESULT_ACCEPTED
         assert c.recv("HEARTBEAT", cond=lambda m: m.custom_mode == OFFBOARD) is not None
