@@ -36,7 +36,9 @@ first-order filter (input σ scaled so the output has the σ asked for).
 
 Gauss-Markov: ``e[k+1] = a e[k] + σ sqrt(1 - a²) w[k]``, ``a = exp(-Δt/τ)``, started from its
 stationary distribution. The processes advance on a fixed 250 Hz simulation-time tick, so the random
-draws do not depend on how often streams ask for an estimate: one seed reproduces a run. Attitude
+draws do not depend on how often streams ask for an estimate: one seed reproduces a run. The processes
+are computed ahead a block at a time (:class:`_Errors`); since they do not depend on the truth, the
+estimate at a later time is known as soon as the truth sample it stands for is (:meth:`Estimator.predictable`). Attitude
 errors are small rotations about the NED axes applied as ``q_est = δq(e) ⊗ q_nb``.
 
 Frames as PX4: position NED in metres from the local origin (the home position given at
@@ -53,6 +55,8 @@ from collections import deque
 from dataclasses import dataclass, field
 
 TICK_US = 4000
+BLOCK_TICKS = 1000  # ticks per block of precomputed errors: 4 s of simulation time
+_TWOPI = 2.0 * math.pi  # as random.gauss
 
 
 @dataclass
@@ -160,47 +164,148 @@ class LocalTangent:
         self.to_geodetic = self._frame.geodetic_from_ned
 
 
-class _GaussMarkov:
-    def __init__(self, rng: random.Random, sd: float, tau_s: float, n: int):
-        self.rng, self.sd, self.n = rng, sd, n
-        self.a = math.exp(-TICK_US * 1e-6 / tau_s) if tau_s > 0 else 0.0
-        self.b = sd * math.sqrt(1.0 - self.a * self.a)
-        self.e = [rng.gauss(0.0, sd) if sd > 0 else 0.0 for _ in range(n)]
-
-    def tick(self):
-        g = self.rng.gauss
-        self.e = [self.a * x + self.b * g(0.0, 1.0) for x in self.e]
-
-
-class _Drift:
-    """Smooth position error with a consistent rate: e_v ~ GM(σ_v, τ/6), de_p/dt = e_v - e_p/τ."""
-
-    def __init__(self, rng: random.Random, sd: float, tau_s: float, n: int):
-        tau_v = tau_s / 6.0
-        sd_v = sd / (tau_s * math.sqrt(tau_v / (tau_s + tau_v))) if sd > 0 else 0.0
-        self.tau, self.dt = tau_s, TICK_US * 1e-6
-        self.v = _GaussMarkov(rng, sd_v, tau_v, n)
-        self.e = [rng.gauss(0.0, sd) if sd > 0 else 0.0 for _ in range(n)]
-        self.rate = [0.0] * n
-
-    def tick(self):
-        self.v.tick()
-        self.rate = [v - p / self.tau for v, p in zip(self.v.e, self.e)]
-        self.e = [p + r * self.dt for p, r in zip(self.e, self.rate)]
+def _normals(rng: random.Random, k: int) -> list[float]:
+    """``k`` values of ``rng.gauss(0.0, 1.0)``, as ``k`` calls would return them (the same uniforms and
+    formula, the pair cache ``gauss_next`` included), at a third of the cost."""
+    out: list[float] = []
+    if k <= 0:
+        return out
+    if rng.gauss_next is not None:
+        out.append(rng.gauss_next)
+        rng.gauss_next = None
+    r, append, cos, sin, log, sqrt = rng.random, out.append, math.cos, math.sin, math.log, math.sqrt
+    while len(out) < k:
+        x2pi = r() * _TWOPI
+        g2rad = sqrt(-2.0 * log(1.0 - r()))
+        append(cos(x2pi) * g2rad)
+        append(sin(x2pi) * g2rad)
+    if len(out) > k:
+        rng.gauss_next = out.pop()
+    return out
 
 
-class _Smoothed:
-    """A Gauss-Markov process through a first-order filter (time constant ``tau_f``), σ preserved."""
+class _Errors:
+    """All error processes of the estimate, advanced together once per ``TICK_US`` tick.
 
-    def __init__(self, rng: random.Random, sd: float, tau_s: float, n: int, tau_f: float = 1.0):
-        self.x = _GaussMarkov(rng, sd * math.sqrt((tau_s + tau_f) / tau_s), tau_s, n)
-        self.k = 1.0 - math.exp(-TICK_US * 1e-6 / tau_f)
-        self.e = [rng.gauss(0.0, sd) if sd > 0 else 0.0 for _ in range(n)]
+    Per tick, with ``w`` standard normal draws in this order (the rate draws only when its σ > 0):
 
-    def tick(self):
-        self.x.tick()
-        k = self.k
-        self.e = [y + k * (x - y) for x, y in zip(self.x.e, self.e)]
+    * position drift N, E, D (module docstring): ``e_v <- a_v e_v + b_v w``, ``rate = e_v - e_p/τ``,
+      ``e_p <- e_p + rate Δt``;
+    * velocity N, E, D: ``e <- a e + b w``;
+    * roll/pitch and yaw: a Gauss-Markov ``x <- a x + b w`` (σ scaled by √((τ + τ_f)/τ)) through the 1 s
+      filter ``e <- e + k (x - e)``, so that ``e`` has the σ asked for;
+    * body rates: white, ``σ w``.
+
+    The trajectory is computed a block of ``BLOCK_TICKS`` ticks at a time (plain float arithmetic, the draws
+    by :func:`_normals`), so reading it ahead costs nothing extra; the numbers are those of drawing each
+    value with ``rng.gauss`` tick by tick. :meth:`release` puts the generator back where tick-by-tick drawing
+    would have left it (a reconfiguration then draws what it drew before)."""
+
+    def __init__(self, rng: random.Random, cfg: "EstimatorConfig"):
+        self._rng = rng
+        dt = TICK_US * 1e-6
+
+        def gm(sd, tau):
+            a = math.exp(-dt / tau) if tau > 0 else 0.0
+            return a, sd * math.sqrt(1.0 - a * a)
+
+        def drift(sd, tau):
+            tau_v = tau / 6.0
+            sd_v = sd / (tau * math.sqrt(tau_v / (tau + tau_v))) if sd > 0 else 0.0
+            return gm(sd_v, tau_v) + (sd_v,)
+
+        def smoothed(sd, tau, tau_f=1.0):
+            sd_x = sd * math.sqrt((tau + tau_f) / tau)
+            return gm(sd_x, tau) + (sd_x, 1.0 - math.exp(-dt / tau_f))
+
+        tilt, yaw = math.radians(cfg.tilt_sd_deg), math.radians(cfg.yaw_sd_deg)
+        self.dt, self.tau = dt, cfg.pos_tau_s
+        self.a_vne, self.b_vne, sd_vne = drift(cfg.pos_ne_sd_m, cfg.pos_tau_s)
+        self.a_vd, self.b_vd, sd_vd = drift(cfg.pos_d_sd_m, cfg.pos_tau_s)
+        self.a_v, self.b_v = gm(cfg.vel_sd_m_s, cfg.vel_tau_s)
+        self.a_t, self.b_t, sd_t, self.k_t = smoothed(tilt, cfg.att_tau_s)
+        self.a_y, self.b_y, sd_y, self.k_y = smoothed(yaw, cfg.yaw_tau_s)
+        self.sd_rate = cfg.rate_sd_rad_s
+        self.per_tick = 12 if self.sd_rate > 0 else 9
+        # each process starts from its stationary distribution, drawn in this order (none for a zero σ):
+        # drift velocity N, E; drift position N, E; drift velocity D; drift position D; velocity N, E, D;
+        # roll/pitch GM input, roll/pitch error, yaw GM input, yaw error
+        g = rng.gauss
+        vn, ve = (g(0.0, sd_vne) if sd_vne > 0 else 0.0 for _ in range(2))
+        pn, pe = (g(0.0, cfg.pos_ne_sd_m) if cfg.pos_ne_sd_m > 0 else 0.0 for _ in range(2))
+        vd = g(0.0, sd_vd) if sd_vd > 0 else 0.0
+        pd = g(0.0, cfg.pos_d_sd_m) if cfg.pos_d_sd_m > 0 else 0.0
+        en, ee, ed = (g(0.0, cfg.vel_sd_m_s) if cfg.vel_sd_m_s > 0 else 0.0 for _ in range(3))
+        xr, xp = (g(0.0, sd_t) if sd_t > 0 else 0.0 for _ in range(2))
+        tr, tp = (g(0.0, tilt) if tilt > 0 else 0.0 for _ in range(2))
+        xy = g(0.0, sd_y) if sd_y > 0 else 0.0
+        ty = g(0.0, yaw) if yaw > 0 else 0.0
+        self._state = (vn, ve, vd, pn, pe, pd, en, ee, ed, xr, xp, tr, tp, xy, ty)  # after the last entry
+        # _traj[j]: the errors after _off + j ticks, (pn, pe, pd, rn, re, rd, en, ee, ed, tr, tp, ty, wx, wy, wz)
+        self._traj = [(pn, pe, pd, 0.0, 0.0, 0.0, en, ee, ed, tr, tp, ty, 0.0, 0.0, 0.0)]
+        self._off = 0
+        self._blocks: list[tuple[int, object]] = []  # (first tick of a block, generator state before it)
+        self.ticks = 0
+
+    def at(self, n: int) -> tuple:
+        """The errors after ``n`` ticks (``n`` ≥ the ticks done)."""
+        j = n - self._off
+        traj = self._traj
+        while j >= len(traj):
+            self._next_block()
+        return traj[j]
+
+    def advance(self, n: int) -> None:
+        """``n`` more ticks done; what lies before them is forgotten."""
+        self.ticks += n
+        j = self.ticks - self._off
+        if j > 2 * BLOCK_TICKS:
+            del self._traj[:j]
+            self._off += j
+            self._blocks = [b for b in self._blocks if b[0] + BLOCK_TICKS > self.ticks]
+
+    def release(self) -> None:
+        """Leave the generator where drawing tick by tick up to the ticks done would have left it."""
+        for start, state in reversed(self._blocks):
+            if start <= self.ticks:
+                self._rng.setstate(state)
+                _normals(self._rng, (self.ticks - start) * self.per_tick)
+                break
+        self._blocks = []
+
+    def _next_block(self) -> None:
+        """Run the recursions for the next ``BLOCK_TICKS`` ticks (locals only: ~1 µs per tick)."""
+        rng, k = self._rng, self.per_tick
+        self._blocks.append((self._off + len(self._traj) - 1, rng.getstate()))
+        w = _normals(rng, BLOCK_TICKS * k)
+        append = self._traj.append
+        vn, ve, vd, pn, pe, pd, en, ee, ed, xr, xp, tr, tp, xy, ty = self._state
+        a_vne, b_vne, a_vd, b_vd = self.a_vne, self.b_vne, self.a_vd, self.b_vd
+        a_v, b_v, a_t, b_t, k_t, a_y, b_y, k_y = self.a_v, self.b_v, self.a_t, self.b_t, self.k_t, \
+            self.a_y, self.b_y, self.k_y
+        dt, tau, sd = self.dt, self.tau, self.sd_rate
+        wx = wy = wz = 0.0
+        for i in range(0, BLOCK_TICKS * k, k):
+            vn = a_vne * vn + b_vne * w[i]
+            ve = a_vne * ve + b_vne * w[i + 1]
+            vd = a_vd * vd + b_vd * w[i + 2]
+            rn, re, rd = vn - pn / tau, ve - pe / tau, vd - pd / tau
+            pn += rn * dt
+            pe += re * dt
+            pd += rd * dt
+            en = a_v * en + b_v * w[i + 3]
+            ee = a_v * ee + b_v * w[i + 4]
+            ed = a_v * ed + b_v * w[i + 5]
+            xr = a_t * xr + b_t * w[i + 6]
+            xp = a_t * xp + b_t * w[i + 7]
+            tr += k_t * (xr - tr)
+            tp += k_t * (xp - tp)
+            xy = a_y * xy + b_y * w[i + 8]
+            ty += k_y * (xy - ty)
+            if k == 12:
+                wx, wy, wz = sd * w[i + 9], sd * w[i + 10], sd * w[i + 11]
+            append((pn, pe, pd, rn, re, rd, en, ee, ed, tr, tp, ty, wx, wy, wz))
+        self._state = (vn, ve, vd, pn, pe, pd, en, ee, ed, xr, xp, tr, tp, xy, ty)
 
 
 class Estimator:
@@ -212,33 +317,51 @@ class Estimator:
         self._rng = random.Random(f"estimator-{seed}")
         self._buf: deque[TruthSample] = deque()
         self._next_tick_us: int | None = None
+        self._cache_key = None
+        self._cache: Estimate | None = None
         self.configure(self.cfg)
 
     def configure(self, cfg: EstimatorConfig) -> None:
         """(Re)build the error processes, e.g. after a parameter change."""
-        self.cfg, r = cfg, self._rng
-        self._pos_ne = _Drift(r, cfg.pos_ne_sd_m, cfg.pos_tau_s, 2)
-        self._pos_d = _Drift(r, cfg.pos_d_sd_m, cfg.pos_tau_s, 1)
-        self._vel = _GaussMarkov(r, cfg.vel_sd_m_s, cfg.vel_tau_s, 3)
-        self._tilt = _Smoothed(r, math.radians(cfg.tilt_sd_deg), cfg.att_tau_s, 2)
-        self._yaw = _Smoothed(r, math.radians(cfg.yaw_sd_deg), cfg.yaw_tau_s, 1)
-        self._rate = [0.0, 0.0, 0.0]
+        if getattr(self, "_err", None) is not None:
+            self._err.release()
+        self.cfg = cfg
+        self._err = _Errors(self._rng, cfg)
+        self._delay_us = int(round(cfg.delay_s * 1e6))
+        self._version = getattr(self, "_version", 0) + 1
 
     def push(self, s: TruthSample) -> None:
-        self._buf.append(s)
+        buf = self._buf
+        buf.append(s)
+        t = s.time_us
         if self._next_tick_us is None:
-            self._next_tick_us = s.time_us + TICK_US
-        while s.time_us >= self._next_tick_us:
-            self._next_tick_us += TICK_US
+            self._next_tick_us = t + TICK_US
+        if t >= self._next_tick_us:
+            n = (t - self._next_tick_us) // TICK_US + 1
+            self._next_tick_us += n * TICK_US
             if self.cfg.enabled:
-                for p in (self._pos_ne, self._pos_d, self._vel, self._tilt, self._yaw):
-                    p.tick()
-                sd = self.cfg.rate_sd_rad_s
-                self._rate = [self._rng.gauss(0.0, sd) for _ in range(3)] if sd > 0 else [0.0] * 3
+                self._err.advance(n)
+        self._version += 1
         # keep just enough history for the latency (plus a margin)
-        horizon = s.time_us - int(self.cfg.delay_s * 1e6) - 50_000
-        while len(self._buf) > 2 and self._buf[1].time_us <= horizon:
-            self._buf.popleft()
+        horizon = t - int(self.cfg.delay_s * 1e6) - 50_000
+        while len(buf) > 2 and buf[1].time_us <= horizon:
+            buf.popleft()
+
+    def _errors_at(self, now_us: int) -> tuple:
+        """The errors at ``now_us``: after the ticks done, and those due up to ``now_us`` if it lies beyond the
+        latest sample (the processes do not depend on the truth, so they can be read ahead)."""
+        err, nxt = self._err, self._next_tick_us
+        n = err.ticks
+        if nxt is not None and now_us >= nxt:
+            n += (now_us - nxt) // TICK_US + 1
+        return err.at(n)
+
+    def predictable(self, now_us: int, next_sample_us: int) -> bool:
+        """Whether :meth:`estimate` at ``now_us`` is already what it will be once the samples still to come — none
+        earlier than ``next_sample_us`` — have arrived: true when the sample it stands for (at or before
+        ``now_us - delay``) cannot be one of them. With the default 5 ms latency and one sample per 5 ms exchange,
+        the estimate at the end of a control period is known at its start."""
+        return bool(self._buf) and now_us - self._delay_us < next_sample_us
 
     @property
     def ready(self) -> bool:
@@ -246,28 +369,34 @@ class Estimator:
 
     def truth_at(self, now_us: int) -> TruthSample | None:
         """Latest truth sample taken at or before ``now_us - delay`` (oldest available if none)."""
-        if not self._buf:
-            return None
-        target = now_us - int(round(self.cfg.delay_s * 1e6))
         buf = self._buf
-        while len(buf) > 1 and buf[1].time_us <= target:
-            buf.popleft()
+        if not buf:
+            return None
+        target = now_us - self._delay_us
+        for s in reversed(buf):
+            if s.time_us <= target:
+                return s
         return buf[0]
 
     def estimate(self, now_us: int) -> Estimate | None:
+        """The estimate at ``now_us`` (the same object for repeated calls until the next push). ``now_us`` may lie
+        beyond the latest sample: the errors are those due at ``now_us``, the truth the latest sample at or before
+        ``now_us - delay``."""
+        key = (now_us, self._version)
+        if key == self._cache_key:
+            return self._cache
         s = self.truth_at(now_us)
         if s is None:
             return None
         n, e, d = self.origin.to_ned(s.lat_deg, s.lon_deg, s.alt_msl_m)
         v, q, w = s.vel_ned_m_s, s.q_nb, s.omega_b_rad_s
         if self.cfg.enabled:
-            pne, pd, ev = self._pos_ne.e, self._pos_d.e[0], self._vel.e
-            rne, rd = self._pos_ne.rate, self._pos_d.rate[0]
-            n, e, d = n + pne[0], e + pne[1], d + pd
-            v = (v[0] + rne[0] + ev[0], v[1] + rne[1] + ev[1], v[2] + rd + ev[2])
-            t = self._tilt.e
-            q = quat_mul(quat_from_rotvec((t[0], t[1], self._yaw.e[0])), q)
-            r = self._rate
-            w = (w[0] + r[0], w[1] + r[1], w[2] + r[2])
+            pn, pe, pd, rn, re, rd, en, ee, ed, tr, tp, ty, wx, wy, wz = self._errors_at(now_us)
+            n, e, d = n + pn, e + pe, d + pd
+            v = (v[0] + rn + en, v[1] + re + ee, v[2] + rd + ed)
+            q = quat_mul(quat_from_rotvec((tr, tp, ty)), q)
+            w = (w[0] + wx, w[1] + wy, w[2] + wz)
         lat, lon, alt = self.origin.to_geodetic(n, e, d)
-        return Estimate(s.time_us, (n, e, d), v, q, w, lat, lon, alt, s.airspeed_m_s)
+        est = Estimate(s.time_us, (n, e, d), v, q, w, lat, lon, alt, s.airspeed_m_s)
+        self._cache_key, self._cache = key, est
+        return est

@@ -5,7 +5,9 @@ back. Its own frame scanner (MAVLink 1 ``0xFE`` and 2 ``0xFD`` frames) checks ea
 the message's ``crc_extra`` from pymavlink's ``common`` dialect before decoding; a frame that fails
 is counted and the scanner resynchronises one byte later, so a truncated or corrupted frame costs
 only itself, not the valid frames that follow it. Unknown message ids are counted and skipped.
-Incoming MAVLink 2 signatures are skipped (not verified).
+Incoming MAVLink 2 signatures are skipped (not verified). Packing and decoding are
+:mod:`plant.link_codec` (pymavlink's bytes and message objects, a few times faster); every message
+sent carries the link's next sequence number.
 
 :class:`InProcessLink` is the same interface without bytes: two ends of a pipe that hand message
 objects to each other synchronously. The software Pixhawk uses it to be the HIL peer of
@@ -14,14 +16,13 @@ objects to each other synchronously. The software Pixhawk uses it to be the HIL 
 
 from __future__ import annotations
 
-import struct
 from collections import deque
 from dataclasses import dataclass, field
 from typing import Callable
 
 from pymavlink.dialects.v20 import common as mavlink
-from pymavlink.generator.mavcrc import x25crc
 
+from .link_codec import frame_crc_ok, pack, unpack
 from .transport import Transport
 
 _MAP = mavlink.mavlink_map
@@ -60,7 +61,7 @@ class MavlinkLink:
 
     # ------------------------------------------------------------------ sending
     def send(self, msg) -> None:
-        self.transport.write(msg.pack(self.mav))
+        self.transport.write(pack(msg, self.mav))
         self.stats.sent += 1
 
     def send_bytes(self, data: bytes) -> None:
@@ -131,16 +132,13 @@ class MavlinkLink:
                 self.stats.unknown_id += 1
                 pos += flen
                 continue
-            crc = x25crc(bytes(buf[pos + 1:crc_end]))
-            crc.accumulate(bytes((cls.crc_extra,)))
-            (got,) = struct.unpack_from("<H", buf, crc_end)
-            if got != crc.crc:
+            if not frame_crc_ok(buf, pos, crc_end, cls.crc_extra):
                 self.stats.bad_crc += 1
                 pos += 1  # resynchronise on the next byte
                 continue
             try:
-                msg = self.mav.decode(bytearray(buf[pos:pos + flen]))
-            except Exception:  # pymavlink raises MAVError and struct errors on malformed payloads
+                msg = unpack(bytes(buf[pos:pos + flen]), cls)
+            except Exception:  # struct errors on malformed payloads
                 self.stats.decode_errors += 1
                 pos += 1
                 continue

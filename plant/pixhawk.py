@@ -166,9 +166,26 @@ class SoftwarePixhawk:
                     if msg_id == streams.HEARTBEAT:
                         self.last_heartbeat_wall = time.monotonic()
 
+    def service_streams_ahead(self, at_us: int, next_sample_us: int) -> bool:
+        """Send now the streams due at ``at_us`` (a later simulation time) that are built from the estimate alone
+        (``pixhawk_streams.FROM_ESTIMATE``: ODOMETRY, ATTITUDE*, LOCAL/GLOBAL_POSITION), if the estimate at
+        ``at_us`` is already known (:meth:`Estimator.predictable`, no truth sample before ``next_sample_us`` is
+        still to come). They carry exactly what :meth:`service_streams` at ``at_us`` would send; that call then
+        sends the rest. The lockstep loop uses it at the start of a period, so that the offboard computer
+        works on the next state while the physics steps to it. Returns whether it could."""
+        if not self.estimator.predictable(at_us, next_sample_us):
+            return False
+        est = None
+        for name, link in self.links.items():
+            for msg_id in self.stream_sets[name].due(at_us, streams.FROM_ESTIMATE):
+                if est is None:
+                    est = self.estimator.estimate(at_us)
+                link.send(streams._BUILDERS[msg_id](self, at_us, est))
+        return True
+
     def reset_stream_schedule(self) -> None:
         for ss in self.stream_sets.values():
-            ss.next_us = {k: self.now_us for k in ss.next_us}
+            ss.reset(self.now_us)
 
     def send_now(self, msg_id: int, link) -> bool:
         est = self.estimator.estimate(self.now_us)

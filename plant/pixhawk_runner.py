@@ -23,6 +23,18 @@ Pacing (issue 3 §4):
 - ``frozen_start``: in lockstep mode, hold the world at its first step until the first actuator
   message (streams still go out, paced on the wall clock), so two runs that receive the same message
   sequence are identical to the bit (the real-time prelude otherwise depends on the wall clock).
+
+Speed in lockstep (``pipeline``, ``spin_s``):
+
+- **pipeline** (default on): the streams built from the estimate alone (ODOMETRY, ATTITUDE*,
+  LOCAL/GLOBAL_POSITION) of a period's end go out at its *start*, right after the actuator message
+  that grants it, when the estimate is already known then: it stands for the truth ``EST_DELAY`` (5 ms)
+  earlier, and the truth arrives once per 5 ms exchange (:meth:`SoftwarePixhawk.service_streams_ahead`).
+  The offboard computer then computes its next setpoint while the physics steps to that state; the
+  messages, their content and the simulation are the same to the bit, only their order within the
+  period changes (the estimate streams before the others).
+- **spin_s** (default 2 ms): waiting for the next actuator message, poll the links for that long before
+  sleeping in ``select`` — waking a sleeping process costs ~50 µs on a virtual machine, twice per period.
 """
 
 from __future__ import annotations
@@ -35,13 +47,16 @@ from .link import InProcessLink
 
 class PixhawkLoop:
     def __init__(self, plant, bridge, pixhawk, links, *, lockstep: bool = True, realtime_factor: float = 1.0,
-                 lockstep_wait_s: float = 0.5, frozen_start: bool = False, log=print):
+                 lockstep_wait_s: float = 0.5, frozen_start: bool = False, pipeline: bool = True,
+                 spin_s: float = 0.002, log=print):
         self.plant, self.bridge, self.px, self.links = plant, bridge, pixhawk, list(links)
         self.lockstep_enabled = lockstep
         self.factor = realtime_factor
         self.wait_s = lockstep_wait_s
         self.frozen_start = frozen_start and lockstep
         self.log = log
+        self.pipeline = pipeline
+        self.spin_s = spin_s
         self.engaged = False
         self.budget = 0
         self.step_us = 0
@@ -102,8 +117,19 @@ class PixhawkLoop:
                      f"{steps * self.step_us / 1000:.1f} ms per actuator message")
         self.period_us = steps * self.step_us
         self.budget += steps
+        if self.pipeline and self.budget == steps:
+            t = self.plant.time_us
+            self.px.service_streams_ahead(t + steps * self.step_us, t + self.step_us)
 
-    def _wait(self, timeout: float) -> None:
+    def _wait(self, timeout: float, spin: bool = False) -> None:
+        """Sleep until a link has input or ``timeout``; with ``spin``, poll for up to ``spin_s`` first."""
+        if spin and self.spin_s > 0 and self._fds and timeout > 0:
+            fds, clock = self._fds, time.perf_counter
+            end = clock() + min(timeout, self.spin_s)
+            while clock() < end:
+                if select.select(fds, [], [], 0)[0]:
+                    return
+            timeout -= self.spin_s
         if timeout > 0 and self._fds:
             select.select(self._fds, [], [], timeout)
         elif timeout > 0:
@@ -147,7 +173,7 @@ class PixhawkLoop:
                              f"t={self.plant.time_us / 1e6:.3f} s; running in real time")
                     self._rebase()
                     continue
-                self._wait(min(0.1, self.wait_s - (now - waiting_since)))  # stay responsive to stop
+                self._wait(min(0.1, self.wait_s - (now - waiting_since)), spin=True)  # stay responsive to stop
                 continue
             if self.frozen_start and not self._ever_engaged:
                 self._frozen_tick()
@@ -179,7 +205,7 @@ def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.
                            gcs_url: str | None = "udpout:127.0.0.1:14550", lockstep: bool = True,
                            realtime_factor: float = 1.0, params: dict | None = None, frozen_start: bool = False,
                            lockstep_wait_s: float = 0.5, system_id: int = 1, log=print,
-                           exchange_steps: int = 1) -> PixhawkLoop:
+                           exchange_steps: int = 1, pipeline: bool = True, spin_s: float = 0.002) -> PixhawkLoop:
     """Wire plant → HilBridge (``exchange_steps`` physics steps per exchange) → SoftwarePixhawk → MAVLink links.
 
     The software Pixhawk's estimate is truth + error, so it needs no IMU at the physics rate: the CLI
@@ -210,4 +236,5 @@ def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.
             px.add_link(name, link, rates)
             links.append(link)
     return PixhawkLoop(plant, bridge, px, links, lockstep=lockstep, realtime_factor=realtime_factor,
-                       lockstep_wait_s=lockstep_wait_s, frozen_start=frozen_start, log=log)
+                       lockstep_wait_s=lockstep_wait_s, frozen_start=frozen_start, pipeline=pipeline,
+                       spin_s=spin_s, log=log)

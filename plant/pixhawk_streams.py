@@ -47,6 +47,7 @@ def _hz_to_us(hz: float) -> int:
     return int(round(1e6 / hz)) if hz > 0 else -1
 
 
+
 class StreamSet:
     """Intervals and due times of the streams of one link (all times in µs of simulation time)."""
 
@@ -55,8 +56,11 @@ class StreamSet:
         self.interval_us = dict(self.default_us)
         self.min_interval_us = min_interval_us
         self.next_us = {k: 0 for k in self.interval_us}
+        self._next_any = 0  # no stream is due before this time
 
     def set_interval(self, msg_id: int, interval_us: float, now_us: int) -> bool:
+        """``interval_us`` > 0: that interval (at least ``min_interval_us``); 0: the default; < 0: stopped
+        (MAV_CMD_SET_MESSAGE_INTERVAL as PX4 reads it)."""
         if msg_id not in self.interval_us:
             return False
         if interval_us == 0:
@@ -67,17 +71,34 @@ class StreamSet:
             iv = max(self.min_interval_us, int(round(interval_us)))
         self.interval_us[msg_id] = iv
         self.next_us[msg_id] = now_us  # first message right away
+        self._next_any = min(self._next_any, now_us)
         return True
 
-    def due(self, now_us: int) -> list[int]:
+    def reset(self, now_us: int) -> None:
+        """Every stream due at ``now_us`` (a restart of the schedule)."""
+        self.next_us = {k: now_us for k in self.next_us}
+        self._next_any = now_us
+
+    def due(self, now_us: int, only: frozenset | None = None) -> list[int]:
+        """The streams due at ``now_us`` (among ``only`` if given), their next due times advanced."""
+        if now_us < self._next_any:
+            return []
         out = []
+        nxt_any = None
+        next_us = self.next_us
         for k, iv in self.interval_us.items():
-            if iv > 0 and now_us >= self.next_us[k]:
-                nxt = self.next_us[k] + iv
+            if iv <= 0:
+                continue
+            nxt = next_us[k]
+            if now_us >= nxt and (only is None or k in only):
+                nxt += iv
                 if nxt <= now_us:  # fell behind (e.g. after a pause): realign instead of bursting
                     nxt = now_us + iv - (now_us - nxt) % iv
-                self.next_us[k] = nxt
+                next_us[k] = nxt
                 out.append(k)
+            if nxt_any is None or nxt < nxt_any:
+                nxt_any = nxt
+        self._next_any = nxt_any if nxt_any is not None else 1 << 62
         return out
 
 
@@ -160,18 +181,28 @@ def b_scaled_pressure(px, now, est):
     return M.MAVLink_scaled_pressure_message(_ms(now), s.abs_pressure, s.diff_pressure, int(s.temperature * 100))
 
 
+_odometry_cov: tuple = (None, None, None)  # (estimator config, pose, velocity covariance) of the last call
+
+
+def _covariances(c) -> tuple[list[float], list[float]]:
+    global _odometry_cov
+    if _odometry_cov[0] is not c:  # the EST_* parameters changed (a new config object)
+        tilt, yaw = math.radians(c.tilt_sd_deg), math.radians(c.yaw_sd_deg)
+        pose = _cov((c.pos_ne_sd_m ** 2, c.pos_ne_sd_m ** 2, c.pos_d_sd_m ** 2, tilt ** 2, tilt ** 2, yaw ** 2))
+        vel = _cov((c.vel_sd_m_s ** 2,) * 3 + (c.rate_sd_rad_s ** 2,) * 3)
+        _odometry_cov = (c, pose, vel)
+    return _odometry_cov[1], _odometry_cov[2]
+
+
 def b_odometry(px, now, est):
     p, q, w = est.pos_ned_m, est.q_nb, est.omega_b_rad_s
     if px.params.get_int("MAV_ODOM_VFRAME") == 1:
         child, v = M.MAV_FRAME_LOCAL_NED, est.vel_ned_m_s
     else:
         child, v = M.MAV_FRAME_BODY_FRD, est.vel_body_m_s()
-    c = px.estimator.cfg
-    tilt, yaw = math.radians(c.tilt_sd_deg), math.radians(c.yaw_sd_deg)
-    pose = _cov((c.pos_ne_sd_m ** 2, c.pos_ne_sd_m ** 2, c.pos_d_sd_m ** 2, tilt ** 2, tilt ** 2, yaw ** 2))
-    vel = _cov((c.vel_sd_m_s ** 2,) * 3 + (c.rate_sd_rad_s ** 2,) * 3)
+    pose, vel = _covariances(px.estimator.cfg)
     return M.MAVLink_odometry_message(est.time_us, M.MAV_FRAME_LOCAL_NED, child, p[0], p[1], p[2],
-                                      list(q), v[0], v[1], v[2], w[0], w[1], w[2], pose, vel, 0,
+                                      q, v[0], v[1], v[2], w[0], w[1], w[2], pose, vel, 0,
                                       M.MAV_ESTIMATOR_TYPE_AUTOPILOT, 100)
 
 
@@ -216,3 +247,5 @@ _BUILDERS = {
 }
 NEEDS_ESTIMATE = frozenset({ATTITUDE, ATTITUDE_QUATERNION, LOCAL_POSITION_NED, GLOBAL_POSITION_INT,
                             VFR_HUD, ODOMETRY})
+# built from the estimate (and parameters) alone: nothing else of the vehicle at their time goes into them
+FROM_ESTIMATE = frozenset({ATTITUDE, ATTITUDE_QUATERNION, LOCAL_POSITION_NED, GLOBAL_POSITION_INT, ODOMETRY})

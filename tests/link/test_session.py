@@ -85,9 +85,24 @@ def test_request_streams_measures_rates(connected):
         assert report["streams"][name]["count"] >= 3
         assert report["streams"][name]["rate_hz"] > 0.5 * TEST_RATE_HZ
     assert report["driver"] == "odometry" and session.state_driver == "odometry"
-    # ODOMETRY drives: the other two go back to the default rate (none, for this vehicle)
-    assert report["trimmed"] == ["ATTITUDE_QUATERNION", "LOCAL_POSITION_NED"]
+    # ODOMETRY drives: the other two state streams and the streams the session never reads are stopped
+    unused = ["ATTITUDE_QUATERNION", "LOCAL_POSITION_NED", "ATTITUDE", "HIGHRES_IMU", "GLOBAL_POSITION_INT",
+              "VFR_HUD"]
+    assert report["trimmed"] == unused
     assert ATT_Q not in vehicle.intervals and LPN not in vehicle.intervals
+    stops = [m for m in vehicle.received_of("COMMAND_LONG")
+             if m.command == mavlink.MAV_CMD_SET_MESSAGE_INTERVAL and m.param2 == -1]
+    assert [mavlink.mavlink_map[int(m.param1)].msgname for m in stops] == unused  # interval -1: disabled
+    assert ODOMETRY in vehicle.intervals
+
+
+def test_trimming_keeps_a_requested_highres_imu():
+    with vehicle_pair(default_rates={mavlink.MAVLINK_MSG_ID_ATTITUDE: 100.0}) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        report = session.request_streams(TEST_RATE_HZ, imu=True, check_s=0.3)
+        assert "HIGHRES_IMU" not in report["trimmed"] and "ATTITUDE" in report["trimmed"]
+        assert mavlink.MAVLINK_MSG_ID_HIGHRES_IMU in vehicle.intervals
+        assert mavlink.MAVLINK_MSG_ID_ATTITUDE not in vehicle.intervals  # its default stream is off
 
 
 def test_missing_streams_raise_stream_error():

@@ -148,3 +148,28 @@ def test_serial_on_non_tty_is_refused(tmp_path):
     f.write_bytes(b"")
     with pytest.raises(TransportError, match="not a serial port"):
         SerialTransport(parse_url(f"serial:{f}:921600"))
+
+
+@pytest.mark.parametrize("spin_s", [None, 0.0, 0.001])
+def test_udp_read_gets_a_datagram_that_comes_during_or_after_the_busy_poll(spin_s):
+    """On loopback ``read`` polls first (``spin_s`` None: 2 ms), then sleeps in select: either way a datagram
+    is delivered, an ICMP error from an earlier send is no datagram, and silence returns b""."""
+    import threading
+
+    t = open_transport("udpin:127.0.0.1:0", spin_s=spin_s)
+    peer = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+    try:
+        addr = t.local_address
+        for delay_s in (0.0, 0.0005, 0.02):  # within the poll window, and well after it
+            timer = threading.Timer(delay_s, lambda: peer.sendto(b"\xfd-frame", addr))
+            timer.start()
+            assert t.read(2.0) == b"\xfd-frame"
+            timer.join()
+        assert t.read(0.0) == b"" and t.read(0.01) == b""
+        t.write(b"x")  # the peer's address is pinned to `peer`; close it: the next send draws an ICMP error
+        peer.close()
+        t.write(b"x")
+        assert t.read(0.01) == b""
+    finally:
+        t.close()
+        peer.close()

@@ -3,8 +3,9 @@
 pymavlink's ``MAVLink.parse_buffer`` carries a partial frame across calls; on UDP that lets a truncated
 datagram swallow the frames of the next one. Here the end of a datagram is a frame boundary, and on a stream
 (TCP, serial) a frame that fails its CRC is not skipped wholesale: scanning resumes one byte after its start,
-so a corrupted length byte cannot eat the good frames behind it. Decoding (CRC with CRC_EXTRA, unpacking,
-MAVLink 2 zero-trimmed payloads) is pymavlink's ``MAVLink.decode``.
+so a corrupted length byte cannot eat the good frames behind it. The CRC (with CRC_EXTRA) and the decoding
+into pymavlink's message objects (MAVLink 2 zero-trimmed payloads) are :mod:`.codec`: the same objects as
+pymavlink's ``MAVLink.decode``, a third of its time.
 
 Counters (in :class:`LinkStats`): ``bad_frames`` counts corruption *episodes* (a run of junk, a CRC failure,
 a truncated frame — and whatever follows it until the next good frame), ``crc_errors``, ``truncated_frames``
@@ -18,11 +19,13 @@ from dataclasses import dataclass, fields
 
 from pymavlink.dialects.v20 import common as mavlink
 
+from .codec import frame_crc_ok, unpack
 from .tlog import frame_length
 
 _MAGIC_V2 = 0xFD
 _MAGIC_V1 = 0xFE
 _MAX_BUFFER = 1 << 16  # a stream that never syncs must not grow the buffer without bound
+_MAP = mavlink.mavlink_map
 
 
 @dataclass
@@ -80,7 +83,6 @@ class FrameParser:
             buf = data
         out = []
         i, n = 0, len(buf)
-        decode = self._mav.decode
         while i < n:
             b = buf[i]
             if b != _MAGIC_V2 and b != _MAGIC_V1:
@@ -97,26 +99,33 @@ class FrameParser:
                 self._bad()
                 i += 1
                 continue
-            end = i + frame_length(buf, i)
-            frame = bytearray(buf[i:end])
-            try:
-                msg = decode(frame)
-            except mavlink.MAVError:
-                stats.crc_errors += 1
-                self._bad()
-                i += 1
-                continue
-            except Exception:  # pymavlink raising something unexpected on hostile bytes
-                stats.crc_errors += 1
-                self._bad()
-                i += 1
-                continue
-            if isinstance(msg, mavlink.MAVLink_unknown):
+            flen = frame_length(buf, i)
+            end = i + flen
+            if b == _MAGIC_V2:
+                cls = _MAP.get(buf[i + 7] | (buf[i + 8] << 8) | (buf[i + 9] << 16))
+                crc_end = end - (15 if buf[i + 2] & 0x01 else 2)
+            else:
+                cls = _MAP.get(buf[i + 5])
+                crc_end = end - 2
+            if cls is None:
                 if self._resync:  # no CRC to check: while resynchronising it is more likely noise
                     i += 1
                     continue
                 stats.unknown_ids += 1
                 i = end
+                continue
+            if not frame_crc_ok(buf, i, crc_end, cls.crc_extra):
+                stats.crc_errors += 1
+                self._bad()
+                i += 1
+                continue
+            frame = bytes(buf[i:end])
+            try:
+                msg = unpack(frame, cls)
+            except Exception:  # a payload pymavlink cannot represent (hostile bytes)
+                stats.crc_errors += 1
+                self._bad()
+                i += 1
                 continue
             i = end
             self._resync = False

@@ -28,6 +28,12 @@ FORCE_MAGIC = 21196  # MAV_CMD_COMPONENT_ARM_DISARM param2: force arming/disarmi
 STATE_STREAMS = (MSG_ODOMETRY, MSG_ATTITUDE_QUATERNION, MSG_LOCAL_POSITION_NED)
 MSG_HIGHRES_IMU = mavlink.MAVLINK_MSG_ID_HIGHRES_IMU
 MSG_EXTENDED_SYS_STATE = mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE
+# Streams PX4 sends an onboard link by default at 10-100 Hz that the controller never reads (it takes its
+# state from ODOMETRY, or ATTITUDE_QUATERNION + LOCAL_POSITION_NED). ``request_streams(trim=True)`` stops them
+# on this link only (PX4 keeps one set of intervals per MAVLink instance: a ground station on another instance
+# is not affected).
+UNUSED_STREAMS = (mavlink.MAVLINK_MSG_ID_ATTITUDE, MSG_HIGHRES_IMU, mavlink.MAVLINK_MSG_ID_GLOBAL_POSITION_INT,
+                  mavlink.MAVLINK_MSG_ID_VFR_HUD)
 
 
 def msg_name(msg_id: int) -> str:
@@ -117,10 +123,13 @@ class Procedures:
         """Ask for ODOMETRY, ATTITUDE_QUATERNION, LOCAL_POSITION_NED (and HIGHRES_IMU if ``imu``) at
         ``rate_hz`` and EXTENDED_SYS_STATE at ``landed_state_hz`` (optional), then check for ``check_s`` that
         they arrive at ≥ ``min_fraction`` of the rate. A state needs ODOMETRY, or ATTITUDE_QUATERNION with
-        LOCAL_POSITION_NED; the state driver is set from what arrived. With ``trim``, when ODOMETRY drives,
-        ATTITUDE_QUATERNION and LOCAL_POSITION_NED go back to the autopilot's default rate (interval 0): at
-        the control rate they would only cost link bandwidth (a serial link at 921600 baud carries about
-        90 kB/s) and decode time. Raises :class:`StreamError`."""
+        LOCAL_POSITION_NED; the state driver is set from what arrived. With ``trim``, once the state streams are
+        confirmed, the streams this link does not read are stopped (SET_MESSAGE_INTERVAL interval -1, which PX4
+        honours per MAVLink instance): when ODOMETRY drives, ATTITUDE_QUATERNION and LOCAL_POSITION_NED, and
+        always :data:`UNUSED_STREAMS` (ATTITUDE, HIGHRES_IMU unless ``imu``, GLOBAL_POSITION_INT, VFR_HUD).
+        They would only cost link bandwidth — PX4's onboard defaults add up to ~20 kB/s, a fifth of what a
+        921600-baud serial link carries — and decode time on both sides. A refusal is ignored; ``report
+        ["trimmed"]`` lists the streams stopped. Raises :class:`StreamError`."""
         required = list(STATE_STREAMS) + ([MSG_HIGHRES_IMU] if imu else [])
         refused: dict[int, str] = {}
         for mid in required:
@@ -156,13 +165,18 @@ class Procedures:
         if self._assembler.source == "auto":
             self._assembler.driver = "odometry" if odometry else "attitude"
         report["trimmed"] = []
-        if trim and self._assembler.driver == "odometry":
-            for mid in (MSG_ATTITUDE_QUATERNION, MSG_LOCAL_POSITION_NED):
+        if trim:
+            unused = [mid for mid in UNUSED_STREAMS if not (imu and mid == MSG_HIGHRES_IMU)]
+            if self._assembler.driver == "odometry":
+                unused = [MSG_ATTITUDE_QUATERNION, MSG_LOCAL_POSITION_NED] + unused
+            for mid in unused:
                 try:
-                    self.command(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mid, 0.0, **command_options)
+                    self.command(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mid, -1.0, **command_options)
                     report["trimmed"].append(msg_name(mid))
-                except (CommandDenied, CommandTimeout):
+                except CommandDenied:
                     pass
+                except CommandTimeout:
+                    break  # the vehicle stopped answering commands: do not wait for each of the others
         if self.control_period_s is None:
             self.control_period_s = 1.0 / rate_hz  # the control clock of actuators.py
         report["driver"] = self._assembler.driver

@@ -36,6 +36,7 @@ from pymavlink.dialects.v20 import common as mavlink
 
 from ..control.types import State
 from .actuators import N_CONTROLS, ActuatorOutput
+from .codec import pack
 from .errors import LinkError
 from .framing import FrameParser, LinkStats
 from .procedures import Procedures
@@ -251,9 +252,10 @@ class Session(Procedures, ActuatorOutput):
     # ------------------------------------------------------------------ sending
 
     def send_message(self, msg) -> None:
-        """Encode (MAVLink 2, our system/component id) and send one message; log it to the tlog."""
+        """Encode (MAVLink 2, our system/component id, the next sequence number: :func:`.codec.pack`) and send
+        one message; log it to the tlog."""
         with self._write_lock:
-            buf = msg.pack(self._mav)
+            buf = pack(msg, self._mav)
             self.transport.write(buf)
             if self._tlog is not None:
                 self._tlog.write(buf)

@@ -86,12 +86,23 @@ class _SocketTransport(Transport):
             self.sock.close()
 
 
+def _loopback(addr) -> bool:
+    return addr is not None and (addr[0].startswith("127.") or addr[0] == "::1")
+
+
 class UdpTransport(_SocketTransport):
-    """UDP, listening (``udpin``: reply to whoever sent the latest datagram) or sending (``udpout``)."""
+    """UDP, listening (``udpin``: reply to whoever sent the latest datagram) or sending (``udpout``).
+
+    ``spin_s``: ``read`` busy-polls the socket for up to this long before it sleeps in ``select``. Waking a
+    sleeping process costs tens of µs (~50 µs on a virtual machine, whose idle vCPU is descheduled); a lockstep
+    simulation on this machine pays that twice per control period, while its answer comes within a few hundred
+    µs. ``None`` (default): ``SPIN_S`` = 2 ms when the peer is on loopback (a simulator), none otherwise (a
+    radio or a companion computer's network: the wire dominates, spinning would only burn a core); 0: never."""
 
     datagram = True
+    SPIN_S = 0.002
 
-    def __init__(self, url: LinkUrl):
+    def __init__(self, url: LinkUrl, spin_s: float | None = None):
         super().__init__(url)
         self.listen = url.kind == "udpin"
         family, addr = _resolve(url, url.host, url.port)
@@ -101,34 +112,50 @@ class UdpTransport(_SocketTransport):
                 self.sock.bind(addr)
                 self.peer = None
             else:
-                loopback = addr[0].startswith("127.") or addr[0] == "::1"
+                loopback = _loopback(addr)
                 self.sock.bind((addr[0] if loopback else ("::" if family == socket.AF_INET6 else "0.0.0.0"), 0))
                 self.peer = addr
         except OSError as exc:
             self.sock.close()
             raise TransportError(f"{url.text}: cannot bind UDP socket to {addr[0]}:{addr[1]}: {exc}") from exc
         self._pinned = not self.listen
+        self.spin_s = spin_s
+        self._spin = 0.0
+        self._set_peer(self.peer)
+
+    def _set_peer(self, addr) -> None:
+        self.peer = addr
+        if self.spin_s is not None:
+            self._spin = self.spin_s
+        else:
+            near = _loopback(addr) or (self.listen and _loopback(self.sock.getsockname()))
+            self._spin = self.SPIN_S if near else 0.0
 
     @property
     def local_address(self) -> tuple:
         return self.sock.getsockname()
 
     def read(self, timeout_s: float) -> bytes:
+        data = self._recv()
+        if data is None and timeout_s > 0.0:
+            spin = min(timeout_s, self._spin)
+            if spin > 0.0:
+                clock = time.perf_counter
+                end = clock() + spin
+                while data is None and clock() < end:
+                    data = self._recv()
+                timeout_s -= spin
+            if data is None and timeout_s > 0.0 and self._wait_readable(timeout_s):
+                data = self._recv()
+        return b"" if data is None else data
+
+    def _recv(self) -> bytes | None:
         try:
             data, addr = self.sock.recvfrom(_MAX_DATAGRAM, socket.MSG_DONTWAIT)
-        except BlockingIOError:
-            if not self._wait_readable(timeout_s):
-                return b""
-            try:
-                data, addr = self.sock.recvfrom(_MAX_DATAGRAM, socket.MSG_DONTWAIT)
-            except BlockingIOError:
-                return b""
-            except OSError:  # e.g. ICMP port unreachable reported on the socket
-                return b""
-        except OSError:
-            return b""
-        if not self._pinned:
-            self.peer = addr
+        except OSError:  # nothing queued (BlockingIOError), or e.g. an ICMP port unreachable reported on the socket
+            return None
+        if not self._pinned and addr != self.peer:
+            self._set_peer(addr)
         return data
 
     def write(self, data: bytes) -> None:
@@ -204,7 +231,7 @@ def open_transport(url: LinkUrl | str, **options) -> Transport:
     if isinstance(url, str):
         url = parse_url(url)
     if url.kind in ("udpin", "udpout"):
-        return UdpTransport(url)
+        return UdpTransport(url, **options)
     if url.kind == "tcp":
         return TcpTransport(url, **options)
     if url.kind == "serial":

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import io
 from pathlib import Path
 
 import numpy as np
@@ -25,8 +26,17 @@ def columns(output_names: tuple[str, ...]) -> list[str]:
 
 
 class FlightLog:
-    """Writes rows to a CSV file as they come (flushed every second of flight and on close) and keeps the
-    numeric columns for the metrics and plots."""
+    """Writes the rows to a CSV file in blocks — at least once per second of flight (the first column is the
+    flight time), every 200 rows, and on close, each block flushed — and keeps the numeric columns for the
+    metrics and plots.
+
+    A row is formatted as ``csv.writer`` formats it (``str`` of each value, ``,`` between, ``\\r\\n`` at the
+    end); rows that would need quoting (a text field with a comma, a quote or a line break) or hold ``None`` go
+    through ``csv.writer`` itself. Formatting costs ~0.4 µs per number either way; the blocks save the per-row
+    calls, and the work runs after the actuator message is out."""
+
+    FLUSH_ROWS = 200
+    FLUSH_S = 1.0
 
     def __init__(self, path: Path | None, output_names: tuple[str, ...], units: tuple[str, ...] = ()):
         self.output_names = output_names
@@ -34,6 +44,8 @@ class FlightLog:
         self.rows: list[list] = []
         self.path = path
         self._file = None
+        self._pending: list[str] = []
+        self._flushed_t = None
         if path is not None:
             path.parent.mkdir(parents=True, exist_ok=True)
             self._file = open(path, "w", newline="", encoding="utf-8")
@@ -41,20 +53,42 @@ class FlightLog:
             self._writer.writerow(self.cols)
             if units:
                 self._file.write("# actuator units: " + ", ".join(f"{n}={u}" for n, u in zip(output_names, units)) + "\n")
-        self._unflushed = 0
+            self._file.flush()
+            self._buf = io.StringIO()
+            self._line_writer = csv.writer(self._buf)
 
     def append(self, row: list) -> None:
         self.rows.append(row)
-        if self._file is not None:
-            self._writer.writerow(row)
-            self._unflushed += 1
-            if self._unflushed >= 200:
-                self._file.flush()
-                self._unflushed = 0
+        if self._file is None:
+            return
+        line = ",".join(map(str, row))
+        if line.count(",") != len(row) - 1 or '"' in line or "\n" in line or "\r" in line or "None" in line:
+            line = self._csv_line(row)  # quoting or None: exactly what csv.writer writes
+        pending = self._pending
+        pending.append(line)
+        t = row[0] if row and isinstance(row[0], (int, float)) else None
+        if self._flushed_t is None:
+            self._flushed_t = t
+        if len(pending) >= self.FLUSH_ROWS or (t is not None and self._flushed_t is not None
+                                               and t - self._flushed_t >= self.FLUSH_S):
+            self._flushed_t = t
+            self._write_pending()
+
+    def _csv_line(self, row: list) -> str:
+        self._buf.seek(0)
+        self._buf.truncate()
+        self._line_writer.writerow(row)
+        return self._buf.getvalue()[:-2]  # without csv's "\r\n"
+
+    def _write_pending(self) -> None:
+        if self._pending:
+            self._file.write("\r\n".join(self._pending) + "\r\n")
+            self._pending.clear()
+        self._file.flush()
 
     def close(self) -> None:
         if self._file is not None and not self._file.closed:
-            self._file.flush()
+            self._write_pending()
             self._file.close()
 
     def arrays(self) -> dict:

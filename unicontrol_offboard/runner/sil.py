@@ -3,7 +3,8 @@ loopback, lockstep by default, and stop it afterwards.
 
 The offboard side binds its UDP port first (port 0: the OS picks a free one), then tells the plant to
 send there (``--mavlink udpout:127.0.0.1:PORT``), as PX4 SITL sends to 14540. Several runs can therefore
-go side by side. The plant's ground-station output goes to a second free port unless one is given.
+go side by side. The plant's ground-station link is off (``--gcs none``: its streams would cost the lockstep
+loop CPU time for nobody) unless ``gcs_url`` asks for one (e.g. ``udpout:127.0.0.1:14550`` for QGroundControl).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ class SilPlant:
                  physics_hz: float | None = None, sensor_noise: bool = True):
         self.cmd = [sys.executable, "-m", "plant", "--airframe", airframe, "--mode", "pixhawk",
                     "--mavlink", f"udpout:127.0.0.1:{mavlink_port}",
-                    "--gcs", gcs_url or f"udpout:127.0.0.1:{free_udp_port()}",
+                    "--gcs", gcs_url or "none",
                     *(["--lockstep", "--frozen-start"] if lockstep else ["--realtime"]),
                     "--seed", str(seed), "--wind", wind, "--initial", initial]
         if physics_hz:
