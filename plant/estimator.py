@@ -317,7 +317,7 @@ class Estimator:
         self._rng = random.Random(f"estimator-{seed}")
         self._buf: deque[TruthSample] = deque()
         self._next_tick_us: int | None = None
-        self._cache_key = None
+        self._cache_sample = self._cache_key = None
         self._cache: Estimate | None = None
         self.configure(self.cfg)
 
@@ -341,20 +341,21 @@ class Estimator:
             self._next_tick_us += n * TICK_US
             if self.cfg.enabled:
                 self._err.advance(n)
-        self._version += 1
         # keep just enough history for the latency (plus a margin)
         horizon = t - int(self.cfg.delay_s * 1e6) - 50_000
         while len(buf) > 2 and buf[1].time_us <= horizon:
             buf.popleft()
 
-    def _errors_at(self, now_us: int) -> tuple:
-        """The errors at ``now_us``: after the ticks done, and those due up to ``now_us`` if it lies beyond the
+    def _ticks_at(self, now_us: int) -> int:
+        """The error ticks done at ``now_us``: those done, and those due up to ``now_us`` if it lies beyond the
         latest sample (the processes do not depend on the truth, so they can be read ahead)."""
-        err, nxt = self._err, self._next_tick_us
-        n = err.ticks
-        if nxt is not None and now_us >= nxt:
+        n, nxt = self._err.ticks, self._next_tick_us
+        if nxt is not None and now_us >= nxt and self.cfg.enabled:
             n += (now_us - nxt) // TICK_US + 1
-        return err.at(n)
+        return n
+
+    def _errors_at(self, now_us: int) -> tuple:
+        return self._err.at(self._ticks_at(now_us))
 
     def predictable(self, now_us: int, next_sample_us: int) -> bool:
         """Whether :meth:`estimate` at ``now_us`` is already what it will be once the samples still to come — none
@@ -379,24 +380,24 @@ class Estimator:
         return buf[0]
 
     def estimate(self, now_us: int) -> Estimate | None:
-        """The estimate at ``now_us`` (the same object for repeated calls until the next push). ``now_us`` may lie
-        beyond the latest sample: the errors are those due at ``now_us``, the truth the latest sample at or before
-        ``now_us - delay``."""
-        key = (now_us, self._version)
-        if key == self._cache_key:
-            return self._cache
+        """The estimate at ``now_us``. ``now_us`` may lie beyond the latest sample: the errors are those due at
+        ``now_us``, the truth the latest sample at or before ``now_us - delay``. Repeated calls that stand for
+        the same sample and error tick return the same object."""
         s = self.truth_at(now_us)
         if s is None:
             return None
+        key = (self._ticks_at(now_us), self._version)
+        if s is self._cache_sample and key == self._cache_key:
+            return self._cache
         n, e, d = self.origin.to_ned(s.lat_deg, s.lon_deg, s.alt_msl_m)
         v, q, w = s.vel_ned_m_s, s.q_nb, s.omega_b_rad_s
         if self.cfg.enabled:
-            pn, pe, pd, rn, re, rd, en, ee, ed, tr, tp, ty, wx, wy, wz = self._errors_at(now_us)
+            pn, pe, pd, rn, re, rd, en, ee, ed, tr, tp, ty, wx, wy, wz = self._err.at(key[0])
             n, e, d = n + pn, e + pe, d + pd
             v = (v[0] + rn + en, v[1] + re + ee, v[2] + rd + ed)
             q = quat_mul(quat_from_rotvec((tr, tp, ty)), q)
             w = (w[0] + wx, w[1] + wy, w[2] + wz)
         lat, lon, alt = self.origin.to_geodetic(n, e, d)
         est = Estimate(s.time_us, (n, e, d), v, q, w, lat, lon, alt, s.airspeed_m_s)
-        self._cache_key, self._cache = key, est
+        self._cache_sample, self._cache_key, self._cache = s, key, est
         return est

@@ -30,6 +30,8 @@ from dataclasses import dataclass
 
 from pymavlink.dialects.v20 import common as mavlink
 
+from .link_codec import constructor
+
 ARMED_FLAG = mavlink.MAV_MODE_FLAG_SAFETY_ARMED  # 128
 LOCKSTEP_FLAG = mavlink.HIL_ACTUATOR_CONTROLS_FLAGS_LOCKSTEP  # 1
 G0_M_S2 = 9.80665
@@ -37,6 +39,9 @@ HIL_STATE_ID = mavlink.MAVLINK_MSG_ID_HIL_STATE_QUATERNION
 HIL_SENSOR_ID = mavlink.MAVLINK_MSG_ID_HIL_SENSOR
 HIL_GPS_ID = mavlink.MAVLINK_MSG_ID_HIL_GPS
 DEFAULT_STATE_INTERVAL_US = 5000  # 200 Hz
+_hil_sensor = constructor(mavlink.MAVLink_hil_sensor_message)
+_hil_state = constructor(mavlink.MAVLink_hil_state_quaternion_message)
+_hil_gps = constructor(mavlink.MAVLink_hil_gps_message)
 
 
 def _i16(x: float) -> int:
@@ -175,7 +180,7 @@ class HilBridge:
         t = plant.time_us
         self.stats.exchanges += 1
         if gps is not None:
-            self.link.send(mavlink.MAVLink_hil_gps_message(
+            self.link.send(_hil_gps(
                 t, gps.fix_type, gps.lat_e7, gps.lon_e7, gps.alt_mm, _u16(gps.eph_cm), _u16(gps.epv_cm),
                 _u16(gps.vel_cm_s), _i16(gps.vel_n_cm_s), _i16(gps.vel_e_cm_s), _i16(gps.vel_d_cm_s),
                 _u16(gps.cog_cdeg), gps.satellites, 0, 0))
@@ -186,7 +191,7 @@ class HilBridge:
             self.stats.state_msgs += 1
         a, g, m = s.accel_b_m_s2, s.gyro_b_rad_s, s.mag_b_gauss
         self._fresh_actuators = False
-        self.link.send(mavlink.MAVLink_hil_sensor_message(
+        self.link.send(_hil_sensor(
             t, a[0], a[1], a[2], g[0], g[1], g[2], m[0], m[1], m[2], s.abs_pressure_hpa,
             s.diff_pressure_hpa, s.pressure_alt_m, s.temperature_c, fields, 0))
         self.stats.sensor_msgs += 1
@@ -196,13 +201,11 @@ class HilBridge:
             self.poll()
 
     def state_message(self, t_us: int):
-        tr = self.plant.truth
-        q, w, v, acc = tr.q_nb, tr.omega_b_rad_s, tr.vel_ned_m_s, tr.accel_b_m_s2
+        q, w, lat, lon, alt, v, acc, airspeed = self.plant.hil_state()
         k = 1000.0 / G0_M_S2
-        tas = _u16(tr.airspeed_m_s * 100.0)
-        return mavlink.MAVLink_hil_state_quaternion_message(
-            t_us, [float(q[0]), float(q[1]), float(q[2]), float(q[3])], float(w[0]), float(w[1]), float(w[2]),
-            int(round(tr.lat_deg * 1e7)), int(round(tr.lon_deg * 1e7)), int(round(tr.alt_msl_m * 1000.0)),
+        tas = _u16(airspeed * 100.0)
+        return _hil_state(
+            t_us, list(q), w[0], w[1], w[2], round(lat * 1e7), round(lon * 1e7), round(alt * 1000.0),
             _i16(v[0] * 100.0), _i16(v[1] * 100.0), _i16(v[2] * 100.0), tas, tas,
             _i16(acc[0] * k), _i16(acc[1] * k), _i16(acc[2] * k))
 

@@ -264,6 +264,16 @@ class Plant:
                      (a[0]() * FT, a[1]() * FT, a[2]() * FT), lat, lon, alt, r._vt() * FT,
                      (gx * gx + gy * gy + gz * gz) > 1e-12)
 
+    def hil_state(self) -> tuple:
+        """What HIL_STATE_QUATERNION carries, straight from JSBSim (no :class:`Truth` object, no local
+        position): ``(q_nb, omega_b_rad_s, lat_deg, lon_deg, alt_msl_m, vel_ned_m_s, accel_b_m_s2,
+        airspeed_m_s)``, the same values as :attr:`truth`'s fields."""
+        r = self._raw
+        lat, lon, alt, vn, ve, vd = r.gps_state()
+        a, w = r._a, r._w
+        return (euler_to_q(*r.euler()), (w[0](), w[1](), w[2]()), lat, lon, alt, (vn, ve, vd),
+                (a[0]() * FT, a[1]() * FT, a[2]() * FT), r._vt() * FT)
+
     @property
     def sensors(self) -> SensorSample:
         """Latest sensor sample; fields_updated bits and gps are those of THIS step."""

@@ -37,6 +37,7 @@ from pymavlink.dialects.v20 import common as mavlink
 
 from . import pixhawk_streams as streams
 from .estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample
+from .link_codec import constructor
 from .pixhawk_commands import CommandHandler
 from .pixhawk_nav import LandDetector, make_nav
 from .pixhawk_params import OBL_DISARM, OBL_HOLD, OBL_TERMINATE, ParamStore, estimator_config
@@ -45,6 +46,7 @@ M = mavlink
 MODES = {"MANUAL": (1, 0), "ALTCTL": (2, 0), "POSCTL": (3, 0), "OFFBOARD": (6, 0), "STABILIZED": (7, 0),
          "HOLD": (4, 3), "LAND": (4, 6)}
 MODE_NAMES = {v: k for k, v in MODES.items()}
+_hil_actuators = constructor(M.MAVLink_hil_actuator_controls_message)
 SEVERITY = {"info": M.MAV_SEVERITY_INFO, "warning": M.MAV_SEVERITY_WARNING, "critical": M.MAV_SEVERITY_CRITICAL}
 
 
@@ -110,6 +112,7 @@ class SoftwarePixhawk:
         self.terminated = False
         self.failsafe = False
         self.outputs = [0.0] * len(self.output_names)
+        self._pad16 = [0.0] * (16 - len(self.output_names))
         self.setpoint: list[float] | None = None
         self.last_setpoint_us: int | None = None
         self.last_imu = self.last_gps = None
@@ -280,9 +283,8 @@ class SoftwarePixhawk:
                 self.landing.update(now, est, self.armed, ratio)
                 self._auto_disarm(now)
         self.outputs = self._compute_outputs(est, dt)
-        self.hil.send(M.MAVLink_hil_actuator_controls_message(
-            now, self.outputs + [0.0] * (16 - len(self.outputs)), self.base_mode(),
-            M.HIL_ACTUATOR_CONTROLS_FLAGS_LOCKSTEP))
+        self.hil.send(_hil_actuators(now, self.outputs + self._pad16, self.base_mode(),
+                                     M.HIL_ACTUATOR_CONTROLS_FLAGS_LOCKSTEP))
 
     def _compute_outputs(self, est, dt: float) -> list[float]:
         zero = [0.0] * len(self.output_names)

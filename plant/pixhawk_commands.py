@@ -24,6 +24,7 @@ ACCEPTED, DENIED, UNSUPPORTED = M.MAV_RESULT_ACCEPTED, M.MAV_RESULT_DENIED, M.MA
 TEMP_REJECTED, FAILED = M.MAV_RESULT_TEMPORARILY_REJECTED, M.MAV_RESULT_FAILED
 SETPOINT_MSGS = {M.MAVLINK_MSG_ID_SET_POSITION_TARGET_LOCAL_NED, M.MAVLINK_MSG_ID_SET_POSITION_TARGET_GLOBAL_INT,
                  M.MAVLINK_MSG_ID_SET_ATTITUDE_TARGET}
+_INF = (math.inf, -math.inf)
 IGNORED = {M.MAVLINK_MSG_ID_HEARTBEAT, M.MAVLINK_MSG_ID_COMMAND_ACK, M.MAVLINK_MSG_ID_SYSTEM_TIME,
            M.MAVLINK_MSG_ID_STATUSTEXT, M.MAVLINK_MSG_ID_PING}
 
@@ -31,6 +32,7 @@ IGNORED = {M.MAVLINK_MSG_ID_HEARTBEAT, M.MAVLINK_MSG_ID_COMMAND_ACK, M.MAVLINK_M
 class CommandHandler:
     def __init__(self, px):
         self.px = px
+        self.motors = [i for i, name in enumerate(px.output_names) if name.startswith("Motor")]
 
     # ------------------------------------------------------------ dispatch
     def handle(self, msg, link) -> bool:
@@ -79,18 +81,18 @@ class CommandHandler:
             px.stats.bad_group += 1
             px.statustext(f"Actuator group {msg.group_mlx} unsupported (0 only)", "warning", key="group")
             return False
-        n = len(px.output_names)
-        vals = [float(v) for v in msg.controls[:n]]
-        if any(v != v or math.isinf(v) for v in vals):
+        vals = [float(v) for v in msg.controls[:len(px.output_names)]]
+        total = sum(vals)
+        if (total != total or total in _INF) and any(v != v or math.isinf(v) for v in vals):
             px.stats.rejected_nan += 1
             px.statustext("Actuator setpoint with NaN rejected", "warning", key="nan")
             return True
-        if any(v < -1.0 or v > 1.0 for v in vals):
+        if vals and (min(vals) < -1.0 or max(vals) > 1.0):
             px.stats.rejected_range += 1
             px.statustext("Actuator setpoint outside [-1, 1] rejected", "warning", key="range")
             return True
-        for i, name in enumerate(px.output_names):
-            if name.startswith("Motor") and vals[i] < 0.0:
+        for i in self.motors:
+            if vals[i] < 0.0:
                 vals[i] = 0.0
                 px.stats.clamped += 1
         px.stats.setpoints += 1

@@ -35,14 +35,19 @@ Speed in lockstep (``pipeline``, ``spin_s``):
   period changes (the estimate streams before the others).
 - **spin_s** (default 2 ms): waiting for the next actuator message, poll the links for that long before
   sleeping in ``select`` — waking a sleeping process costs ~50 µs on a virtual machine, twice per period.
+  The poll yields the core between tries (``sched_yield``): on a busy machine the runnable processes go
+  first, so two simulations side by side on two cores do not starve each other.
 """
 
 from __future__ import annotations
 
+import os
 import select
 import time
 
 from .link import InProcessLink
+
+_yield = getattr(os, "sched_yield", lambda: None)
 
 
 class PixhawkLoop:
@@ -124,11 +129,12 @@ class PixhawkLoop:
     def _wait(self, timeout: float, spin: bool = False) -> None:
         """Sleep until a link has input or ``timeout``; with ``spin``, poll for up to ``spin_s`` first."""
         if spin and self.spin_s > 0 and self._fds and timeout > 0:
-            fds, clock = self._fds, time.perf_counter
+            fds, clock, pause = self._fds, time.perf_counter, _yield
             end = clock() + min(timeout, self.spin_s)
             while clock() < end:
                 if select.select(fds, [], [], 0)[0]:
                     return
+                pause()  # a busy machine: let the runnable processes (the peer) go first
             timeout -= self.spin_s
         if timeout > 0 and self._fds:
             select.select(self._fds, [], [], timeout)

@@ -19,7 +19,10 @@ import math
 
 from pymavlink.dialects.v20 import common as mavlink
 
+from .link_codec import constructor
+
 M = mavlink
+_odometry = constructor(M.MAVLink_odometry_message)
 HEARTBEAT, SYS_STATUS, GPS_RAW_INT, SCALED_PRESSURE = 0, 1, 24, 29
 ATTITUDE, ATTITUDE_QUATERNION, LOCAL_POSITION_NED, GLOBAL_POSITION_INT = 30, 31, 32, 33
 VFR_HUD, HIGHRES_IMU, HOME_POSITION, EXTENDED_SYS_STATE = 74, 105, 242, 245
@@ -201,9 +204,8 @@ def b_odometry(px, now, est):
     else:
         child, v = M.MAV_FRAME_BODY_FRD, est.vel_body_m_s()
     pose, vel = _covariances(px.estimator.cfg)
-    return M.MAVLink_odometry_message(est.time_us, M.MAV_FRAME_LOCAL_NED, child, p[0], p[1], p[2],
-                                      q, v[0], v[1], v[2], w[0], w[1], w[2], pose, vel, 0,
-                                      M.MAV_ESTIMATOR_TYPE_AUTOPILOT, 100)
+    return _odometry(est.time_us, M.MAV_FRAME_LOCAL_NED, child, p[0], p[1], p[2], q, v[0], v[1], v[2],
+                     w[0], w[1], w[2], pose, vel, 0, M.MAV_ESTIMATOR_TYPE_AUTOPILOT, 100)
 
 
 def b_extended_sys_state(px, now, est):

@@ -59,6 +59,9 @@ def test_every_message_packs_and_decodes_as_pymavlink_does(c):
             assert type(got) is type(want)
             for name in cls.fieldnames:
                 assert getattr(got, name) == getattr(want, name), (cls.msgname, name)
+            assert got.to_dict() == want.to_dict() and got.get_fieldnames() == want.get_fieldnames()
+            assert {k: v for k, v in vars(got).items() if k not in ("_header", "_payload")} == \
+                {k: v for k, v in vars(want).items() if k not in ("_header", "_payload")}
             assert (got.get_srcSystem(), got.get_srcComponent(), got.get_seq(), got.get_msgId(), got.get_crc()) \
                 == (want.get_srcSystem(), want.get_srcComponent(), want.get_seq(), want.get_msgId(), want.get_crc())
             assert c.frame_crc_ok(ref, 0, len(ref) - 2, cls.crc_extra)
@@ -89,3 +92,24 @@ def test_signed_sending_falls_back_to_pymavlink(c):
     msg = mavlink.MAVLink_heartbeat_message(2, 12, 0, 0, 4, 3)
     assert c.pack(msg, mav) == msg.pack(ref_mav)
     assert mav.seq == 1
+
+
+@pytest.mark.parametrize("c", CODECS)
+def test_constructors_build_what_the_classes_build(c):
+    rng = random.Random(9)
+    for cls in mavlink.mavlink_map.values():
+        make = c.constructor(cls)
+        for _ in range(2):
+            ref = _random_message(cls, rng)
+            args = [getattr(ref, n) if cls.fieldtypes[i] != "char" else getattr(ref, "_" + n + "_raw")
+                    for i, n in enumerate(cls.fieldnames)]
+            got = make(*args)
+            assert type(got) is cls
+            assert {k: v for k, v in vars(got).items() if k != "_header"} == \
+                {k: v for k, v in vars(ref).items() if k != "_header"}
+            assert got.get_msgId() == cls.id and got.get_type() == cls.msgname
+            mav_a, mav_b = mavlink.MAVLink(None, 1, 1), mavlink.MAVLink(None, 1, 1)
+            assert c.pack(got, mav_a) == ref.pack(mav_b)
+    odo = c.constructor(mavlink.MAVLink_odometry_message)
+    short = odo(1, 1, 8, 0.0, 0.0, 0.0, [1.0, 0, 0, 0], 0, 0, 0, 0, 0, 0, [0.0] * 21, [0.0] * 21)
+    assert (short.reset_counter, short.estimator_type, short.quality) == (0, 0, 0)  # extension defaults

@@ -22,9 +22,12 @@ from typing import Sequence
 
 from pymavlink.dialects.v20 import common as mavlink
 
+from .codec import constructor
 from .errors import LinkError
 
 N_CONTROLS = 8
+_ZEROS = [0.0] * N_CONTROLS
+_set_actuator_control_target = constructor(mavlink.MAVLink_set_actuator_control_target_message)
 
 
 class ActuatorOutput:
@@ -58,25 +61,32 @@ class ActuatorOutput:
         v = self.vehicle
         if v.system_id is None:
             raise LinkError(f"{self.url}: not connected to a vehicle yet (call connect())")
-        values = list(self.safe_controls)
-        st = self.stats
-        for i, c in enumerate(controls):
-            c = float(c)
-            if not math.isfinite(c):
-                st.controls_nonfinite += 1
-                continue
-            if c > 1.0 or c < -1.0:
-                st.controls_clipped += 1
-                c = 1.0 if c > 1.0 else -1.0
-            values[i] = c
-        for i in range(len(controls), N_CONTROLS):
-            values[i] = 0.0
+        values = [float(c) for c in controls]
+        n = len(values)
+        if n and not (-1.0 <= min(values) and max(values) <= 1.0 and math.isfinite(sum(values))):
+            values = self._checked(values)  # NaN/inf or out of range somewhere: the careful path
+        if n < N_CONTROLS:
+            values += _ZEROS[n:]
         stamp = self._stamp()
-        self.send_message(mavlink.MAVLink_set_actuator_control_target_message(
+        self.send_message(_set_actuator_control_target(
             stamp if time_usec is None else int(time_usec), group, v.system_id, v.component_id, values))
-        st.actuator_msgs += 1
+        self.stats.actuator_msgs += 1
         self._last_actuator_s = time.monotonic()
         return time.perf_counter_ns()
+
+    def _checked(self, values: list) -> list:
+        """NaN/inf -> the channel's safe value, outside [-1, 1] -> clipped; both counted."""
+        st, safe = self.stats, self.safe_controls
+        out = []
+        for i, c in enumerate(values):
+            if not math.isfinite(c):
+                st.controls_nonfinite += 1
+                c = safe[i]
+            elif c > 1.0 or c < -1.0:
+                st.controls_clipped += 1
+                c = 1.0 if c > 1.0 else -1.0
+            out.append(c)
+        return out
 
     def hold_setpoint(self, controls: Sequence[float] | None, rate_hz: float = 20.0) -> None:
         """Keep sending ``controls`` whenever nothing was sent for ``1/rate_hz``, and on every new state inside

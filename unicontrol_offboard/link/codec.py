@@ -6,7 +6,8 @@ module does the same work with per-message-class code generated once from pymavl
 (``ordered_fieldnames``, ``lengths``, ``orders``, ``unpacker``, ``crc_extra``): one ``struct`` call
 for the payload, the MAVLink 2 zero-byte trimming of the payload, the header, and the CRC-16/MCRF4XX
 with the message's CRC_EXTRA (fastcrc, which pymavlink itself uses when installed). ``unpack`` returns
-the same pymavlink message object ``MAVLink.decode`` would (fields, header, ``get_srcSystem()``, …).
+the same pymavlink message object ``MAVLink.decode`` would (fields, header, ``get_srcSystem()``, …);
+``constructor(cls)`` builds the objects a sender fills in, without pymavlink's ``__init__`` chain.
 
 ``pack`` increments the sender's sequence number (``mav.seq``), as ``MAVLink.send`` does. Signed
 sending (``mav.signing.sign_outgoing``) falls back to pymavlink. tests/link/test_codec.py checks
@@ -18,6 +19,7 @@ import the offboard package, see tests/plant/test_no_offboard_import.py.)
 
 from __future__ import annotations
 
+import inspect
 import struct
 
 from pymavlink.dialects.v20 import common as mavlink
@@ -60,7 +62,10 @@ def _payload_packer(cls):
 
 
 def _args_unpacker(cls):
-    """``f(payload) -> constructor args`` (fieldnames order) generated from the class's metadata."""
+    """``f(payload tuple, header, frame, crc) -> message`` generated from the class's metadata.
+
+    Classes with text (char[]) fields go through their constructor (it decodes the text); the others get
+    their attributes in one dict: those the constructor sets (taken from one instance) and the fields."""
     lengths, orders = cls.lengths, cls.orders
     sample = cls.unpacker.unpack(bytes(cls.unpacker.size))
     items = []
@@ -71,8 +76,48 @@ def _args_unpacker(cls):
             items.append(f"t[{tip}].rstrip(b'\\x00')" if isinstance(sample[tip], bytes) else f"t[{tip}]")
         else:
             items.append(f"list(t[{tip}:{tip + n}])")
-    code = f"lambda t: ({', '.join(items)},)"
-    return eval(code)  # noqa: S307 - code built from pymavlink metadata only
+    if "char" in cls.fieldtypes:
+        code = (f"def make(t, header, frame, crc):\n"
+                f"    m = cls({', '.join(items)})\n"
+                f"    m._header, m._msgbuf, m._crc, m._payload = header, frame, crc, frame[6:-2]\n"
+                f"    return m\n")
+        env = {"cls": cls}
+    else:
+        proto = cls(*(list(x) if isinstance(x, list) else x for x in (
+            eval(f"lambda t: ({', '.join(items)},)")(sample))))  # noqa: S307
+        base = {k: v for k, v in proto.__dict__.items() if k not in cls.fieldnames}
+        base.pop("_header"), base.pop("_msgbuf"), base.pop("_crc"), base.pop("_payload")
+        fields = ", ".join(f"{name!r}: {item}" for name, item in zip(cls.fieldnames, items))
+        consts = ", ".join(f"{k!r}: base[{k!r}]" for k in base)
+        code = (f"def make(t, header, frame, crc):\n"
+                f"    m = new(cls)\n"
+                f"    m.__dict__ = {{'_header': header, '_msgbuf': frame, '_crc': crc, '_payload': frame[6:-2], "
+                f"{consts}, {fields}}}\n"
+                f"    return m\n")
+        env = {"cls": cls, "new": object.__new__, "base": base}
+    exec(code, env)  # noqa: S102 - code built from pymavlink metadata only
+    return env["make"]
+
+
+def constructor(cls):
+    """A function that builds ``cls(*args)`` — the same object, attribute for attribute — without running
+    pymavlink's ``__init__`` chain (a third of the cost). Classes with text fields keep their constructor."""
+    if "char" in cls.fieldtypes:
+        return cls
+    sig = inspect.signature(cls.__init__)
+    params = list(sig.parameters.values())[1:]
+    proto = cls(*(p.default if p.default is not p.empty else 0 for p in params))
+    base = {k: v for k, v in proto.__dict__.items() if k not in cls.fieldnames and k not in ("_msgbuf", "_header")}
+    args = ", ".join(p.name if p.default is p.empty else f"{p.name}={p.default!r}" for p in params)
+    fields = ", ".join(f"{name!r}: {name}" for name in cls.fieldnames)
+    consts = ", ".join(f"{k!r}: base[{k!r}]" for k in base)
+    code = (f"def make({args}):\n"
+            f"    m = new(cls)\n"
+            f"    m.__dict__ = {{'_header': header, '_msgbuf': bytearray(), {consts}, {fields}}}\n"
+            f"    return m\n")
+    env = {"cls": cls, "new": object.__new__, "base": base, "header": proto._header}
+    exec(code, env)  # noqa: S102 - code built from pymavlink metadata only
+    return env["make"]
 
 
 def pack(msg, mav) -> bytes:
@@ -119,11 +164,8 @@ def unpack(frame, cls=None):
         payload += bytes(size - plen)  # MAVLink 2 trims trailing zeros
     elif plen > size:
         payload = payload[:size]  # extensions we do not know
-    m = cls(*f(u.unpack(payload)))
-    m._header = _Header(mid, incompat, compat, plen, seq, sysid, compid)
-    m._msgbuf = frame
-    m._crc = frame[start + plen] | (frame[start + plen + 1] << 8)
-    return m
+    return f(u.unpack(payload), _Header(mid, incompat, compat, plen, seq, sysid, compid), frame,
+             frame[start + plen] | (frame[start + plen + 1] << 8))
 
 
 def frame_crc_ok(buf, pos: int, crc_end: int, crc_extra: int) -> bool:

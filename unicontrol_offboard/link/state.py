@@ -120,6 +120,7 @@ class StateAssembler:
         p_i = (float(p_i[0]), float(p_i[1]), float(p_i[2]))
         v_b = (float(v_b[0]), float(v_b[1]), float(v_b[2]))
         omega_b = (float(omega_b[0]), float(omega_b[1]), float(omega_b[2]))
-        if not _finite(*p_i, *v_b, *q, *omega_b):
+        total = sum(p_i) + sum(v_b) + sum(q) + sum(omega_b)  # NaN or inf in any: not finite (one check)
+        if not math.isfinite(total) and not _finite(*p_i, *v_b, *q, *omega_b):
             self.nonfinite += 1
-        return State(p_i=p_i, v_b=v_b, q=q, omega_b=omega_b, time_s=time_s)
+        return State(p_i, v_b, q, omega_b, time_s)

@@ -14,6 +14,7 @@ Errors while opening or using a transport raise :class:`~.errors.TransportError`
 
 from __future__ import annotations
 
+import os
 import select
 import socket
 import time
@@ -86,6 +87,9 @@ class _SocketTransport(Transport):
             self.sock.close()
 
 
+_yield = getattr(os, "sched_yield", lambda: None)
+
+
 def _loopback(addr) -> bool:
     return addr is not None and (addr[0].startswith("127.") or addr[0] == "::1")
 
@@ -96,8 +100,10 @@ class UdpTransport(_SocketTransport):
     ``spin_s``: ``read`` busy-polls the socket for up to this long before it sleeps in ``select``. Waking a
     sleeping process costs tens of µs (~50 µs on a virtual machine, whose idle vCPU is descheduled); a lockstep
     simulation on this machine pays that twice per control period, while its answer comes within a few hundred
-    µs. ``None`` (default): ``SPIN_S`` = 2 ms when the peer is on loopback (a simulator), none otherwise (a
-    radio or a companion computer's network: the wire dominates, spinning would only burn a core); 0: never."""
+    µs. The poll yields the core (``sched_yield``) between tries, so on a busy machine — two simulations on two
+    cores — it gives way to the processes that have work instead of burning their time. ``None`` (default):
+    ``SPIN_S`` = 2 ms when the peer is on loopback (a simulator), none otherwise (a radio or a companion
+    computer's network: the wire dominates, spinning would only burn a core); 0: never."""
 
     datagram = True
     SPIN_S = 0.002
@@ -140,9 +146,10 @@ class UdpTransport(_SocketTransport):
         if data is None and timeout_s > 0.0:
             spin = min(timeout_s, self._spin)
             if spin > 0.0:
-                clock = time.perf_counter
+                clock, pause = time.perf_counter, _yield
                 end = clock() + spin
                 while data is None and clock() < end:
+                    pause()  # let whatever else is runnable on this core go first (a busy machine: the peer)
                     data = self._recv()
                 timeout_s -= spin
             if data is None and timeout_s > 0.0 and self._wait_readable(timeout_s):
