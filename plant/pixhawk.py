@@ -39,6 +39,7 @@ from . import pixhawk_streams as streams
 from .estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample
 from .link_codec import constructor
 from .pixhawk_commands import CommandHandler
+from .pixhawk_airframe import PixhawkAirframe
 from .pixhawk_nav import LandDetector, make_nav
 from .pixhawk_params import OBL_DISARM, OBL_HOLD, OBL_TERMINATE, ParamStore, estimator_config
 
@@ -86,10 +87,12 @@ class PixhawkStats:
 
 
 class SoftwarePixhawk:
-    def __init__(self, *, airframe: str, kind: str, mav_type: int, output_names, hil_link, home,
+    def __init__(self, *, airframe: PixhawkAirframe, output_names, hil_link, home,
                  in_air: bool = False, seed: int = 0, params: dict | None = None, sensor_noise: bool = True,
                  system_id: int = 1, log=print):
-        self.airframe, self.kind, self.mav_type = airframe, kind, mav_type
+        """``airframe``: the autopilot's own figures (MAV_TYPE, Hold/Land geometry), from the plant's JSBSim
+        model (:func:`plant.pixhawk_airframe.from_model`)."""
+        self.airframe, self.kind, self.mav_type = airframe.name, airframe.kind, airframe.mav_type
         self.output_names = tuple(output_names)
         self.sysid, self.compid, self.log = system_id, M.MAV_COMP_ID_AUTOPILOT1, log
         self.hil = hil_link
@@ -99,12 +102,12 @@ class SoftwarePixhawk:
         self.stats = PixhawkStats()
         self.origin = LocalTangent(*home)
         self.estimator = Estimator(self.origin, EstimatorConfig(), seed)
-        overrides = {"MAV_TYPE": mav_type, "SIM_SENS_NOISE": int(sensor_noise), "MAV_SYS_ID": system_id}
+        overrides = {"MAV_TYPE": airframe.mav_type, "SIM_SENS_NOISE": int(sensor_noise), "MAV_SYS_ID": system_id}
         overrides.update(params or {})
         self.params = ParamStore(overrides, on_change=self._param_changed)
         self.estimator.configure(estimator_config(self.params))
-        self.nav = make_nav(airframe, kind, self.output_names)
-        self.multicopter = hasattr(self.nav, "B_inv")
+        self.nav = make_nav(airframe, self.output_names)
+        self.multicopter = airframe.kind == "multicopter"
         self.landing = LandDetector(self.multicopter, landed=not in_air)
         self.now_us = 0
         self.armed = in_air

@@ -2,47 +2,32 @@
 and Land (AUTO.LAND) — the offboard-loss failsafe actions — and the land detector.
 
 Not the paper's controller and not PX4's: a plain cascaded controller good enough to stop and put
-the vehicle down, working from the *estimate* (as PX4's would) and the airframe geometry in
-``airframes/<name>.toml`` (read here directly: the plant never imports ``unicontrol_offboard``).
+the vehicle down, working from the *estimate* (as PX4's would) and the autopilot's own figures for
+its airframe, :class:`plant.pixhawk_airframe.PixhawkAirframe` (the ``pixhawk/*`` properties of the
+JSBSim model; the plant never reads the controller's ``airframes/*.toml``).
 
 Multicopter: position (Hold) or horizontal position + descent at MPC_LAND_SPEED (Land) →
 velocity → acceleration (+ vertical integral) → thrust vector with a 25° tilt limit → attitude
 (P on the quaternion error) → rates (P) → torques ``J α`` → rotor thrusts by inverting the rotor
-geometry (thrust and reaction torque per rotor, ``k_q/k_t``) → motor output, with the airframe's
-``linear_in_speed`` normalisation ``u = (rpm - idle) / (max - idle)``.
+geometry (thrust and reaction torque per rotor, ``k_q/k_t``) → motor output, normalised linearly in
+speed ``u = (rpm - idle) / (max - idle)``.
 
 Fixed wing: wings level (roll P-D on aileron), pitch P-D on elevator, yaw damper on rudder. Hold:
 pitch holds the altitude of entry, throttle the airspeed of entry (at least 8 m/s); Land: throttle
 idle and a shallow glide (pitch -2°, with a slow integral on the pitch error). Surface signs come
-from the surfaces' moment arms.
+from the airframe's moment signs.
 """
 
 from __future__ import annotations
 
 import math
-import tomllib
-from pathlib import Path
 
 import numpy as np
 
 from .estimator import euler_from_q, quat_mul
+from .pixhawk_airframe import PixhawkAirframe
 
-AIRFRAMES_DIR = Path(__file__).resolve().parent.parent / "airframes"
 G = 9.80665
-
-
-def load_airframe_toml(name: str) -> dict:
-    path = AIRFRAMES_DIR / f"{name}.toml"
-    try:
-        with open(path, "rb") as f:
-            return tomllib.load(f)
-    except FileNotFoundError:
-        raise ValueError(f"{path}: no airframe file for {name!r}") from None
-
-
-def _v(table: dict, key: str):
-    item = table[key]
-    return item["value"] if isinstance(item, dict) else item
 
 
 def _q_from_axes(x, y, z):
@@ -69,21 +54,14 @@ def _clip(x, lo, hi):
 class MulticopterNav:
     TILT_MAX = math.radians(25.0)
 
-    def __init__(self, af: dict, output_names):
-        body, prop = af["body"], af["propeller"]
-        self.mass = float(_v(body, "mass"))
-        inertia = _v(body, "inertia")
-        self.J = (inertia[0][0], inertia[1][1], inertia[2][2])
-        k_t, k_q = float(_v(prop, "k_t")[0]), float(_v(prop, "k_q")[0])
-        rotors = af["rotor"]
-        self.k_t, self.idle = k_t, float(_v(prop, "idle_speed"))
-        t_max = float(_v(body, "thrust_to_weight")) * self.mass * G / len(rotors)
-        self.max_rpm = math.sqrt(t_max / k_t)
+    def __init__(self, af: PixhawkAirframe, output_names):
+        self.mass = af.mass_kg
+        self.J = af.inertia_kgm2
+        self.k_t, self.idle, self.max_rpm = af.k_t, af.idle_rpm, af.max_rpm
         cols, self.out_index = [], []
-        for r in rotors:
-            x, y, _ = _v(r, "position")
-            cols.append((-y, x, -r["spin"] * k_q / k_t, 1.0))  # τx, τy, τz, total thrust per unit T_i
-            self.out_index.append(list(output_names).index(r["px4_function"]))
+        for r in af.rotors:
+            cols.append((-r.y_m, r.x_m, r.yaw_sign * af.k_q / af.k_t, 1.0))  # τx, τy, τz, thrust per unit T_i
+            self.out_index.append(r.output)
         self.B_inv = np.linalg.pinv(np.array(cols).T)
         self.n_out = len(output_names)
         self.hold = (0.0, 0.0, 0.0)
@@ -142,20 +120,10 @@ class MulticopterNav:
 
 
 class FixedWingNav:
-    def __init__(self, af: dict, output_names):
-        names = list(output_names)
-        self.n_out = len(names)
-        self.motor = [names.index(r["px4_function"]) for r in af.get("rotor", [])]
-        self.surf = {}
-        for s in af.get("surface", []):
-            arm = [0.0, 0.0, 0.0]
-            for f in s["force"]:
-                r, d = _v(f, "position"), _v(f, "direction")
-                arm[0] += r[1] * d[2] - r[2] * d[1]
-                arm[1] += r[2] * d[0] - r[0] * d[2]
-                arm[2] += r[0] * d[1] - r[1] * d[0]
-            axis = max(range(3), key=lambda i: abs(arm[i]))
-            self.surf[axis] = (names.index(s["px4_function"]), 1.0 if arm[axis] > 0 else -1.0)
+    def __init__(self, af: PixhawkAirframe, output_names):
+        self.n_out = len(output_names)
+        self.motor = list(af.motors)
+        self.surf = {s.axis: (s.output, s.sign) for s in af.surfaces}
         self.alt_sp, self.speed_sp = 0.0, 9.0
         self.pitch_integ = 0.0
 
@@ -188,9 +156,8 @@ class FixedWingNav:
         return out
 
 
-def make_nav(airframe: str, kind: str, output_names):
-    af = load_airframe_toml(airframe)
-    if kind == "quadrotor" or (not af.get("surface") and len(af.get("rotor", [])) >= 3):
+def make_nav(af: PixhawkAirframe, output_names):
+    if af.kind == "multicopter":
         return MulticopterNav(af, output_names)
     return FixedWingNav(af, output_names)
 

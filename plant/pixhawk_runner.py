@@ -220,18 +220,17 @@ def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.
     from .hil import HilBridge
     from .link import MavlinkLink
     from .pixhawk import SoftwarePixhawk
-    from .pixhawk_nav import load_airframe_toml
+    from .pixhawk_airframe import from_model
     from .pixhawk_streams import GCS_DEFAULT_HZ, ONBOARD_DEFAULT_HZ
     from .transport import open_transport
 
     from .pixhawk_params import sensor_mirrors
-    af = load_airframe_toml(cfg.airframe)
+    af = from_model(plant.info)  # the autopilot's own figures, from the plant's JSBSim model
     # the plant's sensor knobs as read-only parameters (plant._sensor_cfg: plant/physics.py)
     params = {**sensor_mirrors(getattr(plant, "_sensor_cfg", None)), **(params or {})}
     bridge_end, px_end = InProcessLink.pair()
     bridge = HilBridge(plant, bridge_end, steps_per_exchange=exchange_steps, log=log)
-    px = SoftwarePixhawk(airframe=cfg.airframe, kind=af["airframe"]["kind"], mav_type=int(af["airframe"]["mav_type"]),
-                         output_names=plant.output_names, hil_link=px_end,
+    px = SoftwarePixhawk(airframe=af, output_names=plant.output_names, hil_link=px_end,
                          home=(cfg.home_lat_deg, cfg.home_lon_deg, cfg.home_alt_m),
                          in_air=str(cfg.initial).startswith("air"), seed=cfg.seed, params=params,
                          sensor_noise=cfg.sensor_noise, system_id=system_id, log=log)

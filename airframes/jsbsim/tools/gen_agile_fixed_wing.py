@@ -176,6 +176,32 @@ def contact(name, kind, r, k, c):
             f'      <damping_coeff unit="N/M/SEC"> {c:g} </damping_coeff>\n    </contact>\n')
 
 
+# What the software Pixhawk takes from this model for itself (plant/pixhawk_airframe.py): the vehicle type
+# and, for its Hold/Land controller, which outputs are throttle and surfaces and the body axis and sign of the
+# moment each surface makes for a positive command (the servo sign convention of outputs_xml: +aileron rolls
+# left, +elevator pitches nose down, +rudder yaws nose left: all negative about their axes).
+PIXHAWK_MAV_TYPE = 1  # MAV_TYPE_FIXED_WING
+PIXHAWK_MOTORS = [0]  # Motor1
+PIXHAWK_SURFACES = [(1, 0, -1), (2, 1, -1), (3, 2, -1)]  # (output, axis 0 roll / 1 pitch / 2 yaw, moment sign)
+
+
+def pixhawk_xml() -> str:
+    s = ['  <!-- What the software Pixhawk takes from this model for itself (plant/pixhawk_airframe.py), never from\n'
+         '       the controller\'s airframes/*.toml: MAV_TYPE, and for its Hold/Land controller the throttle\n'
+         '       output and, per surface, its output, the body axis it moves (0 roll, 1 pitch, 2 yaw) and the\n'
+         '       sign of its moment for a positive command (servo convention of agile_fixed_wing_outputs.xml). -->\n'
+         '  <system name="pixhawk_airframe">\n'
+         f'    <property value="{PIXHAWK_MAV_TYPE}">pixhawk/mav-type</property>  <!-- MAV_TYPE_FIXED_WING -->\n']
+    for i, out in enumerate(PIXHAWK_MOTORS):
+        s.append(f'    <property value="{out}">pixhawk/motor[{i}]/output</property>\n')
+    for i, (out, axis, sign) in enumerate(PIXHAWK_SURFACES):
+        s.append(f'    <property value="{out}">pixhawk/surface[{i}]/output</property>'
+                 f' <property value="{axis}">pixhawk/surface[{i}]/axis</property>'
+                 f' <property value="{sign}">pixhawk/surface[{i}]/sign</property>\n')
+    s.append('  </system>\n')
+    return "".join(s)
+
+
 def aircraft_xml() -> str:
     gear = "".join([
         contact("main_left", "BOGEY", (0.12, -0.09, 0.12), 1500, 20),
@@ -237,6 +263,7 @@ def aircraft_xml() -> str:
          Springs give a few mm static compression; damping ~0.5 critical. -->
 {gear}  </ground_reactions>
 
+{pixhawk_xml()}
   <system file="agile_fixed_wing_outputs"/>
   <system file="agile_fixed_wing_aero"/>
 

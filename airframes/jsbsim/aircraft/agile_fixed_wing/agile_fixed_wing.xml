@@ -107,6 +107,18 @@
     </contact>
   </ground_reactions>
 
+  <!-- What the software Pixhawk takes from this model for itself (plant/pixhawk_airframe.py), never from
+       the controller's airframes/*.toml: MAV_TYPE, and for its Hold/Land controller the throttle
+       output and, per surface, its output, the body axis it moves (0 roll, 1 pitch, 2 yaw) and the
+       sign of its moment for a positive command (servo convention of agile_fixed_wing_outputs.xml). -->
+  <system name="pixhawk_airframe">
+    <property value="1">pixhawk/mav-type</property>  <!-- MAV_TYPE_FIXED_WING -->
+    <property value="0">pixhawk/motor[0]/output</property>
+    <property value="1">pixhawk/surface[0]/output</property> <property value="0">pixhawk/surface[0]/axis</property> <property value="-1">pixhawk/surface[0]/sign</property>
+    <property value="2">pixhawk/surface[1]/output</property> <property value="1">pixhawk/surface[1]/axis</property> <property value="-1">pixhawk/surface[1]/sign</property>
+    <property value="3">pixhawk/surface[2]/output</property> <property value="2">pixhawk/surface[2]/axis</property> <property value="-1">pixhawk/surface[2]/sign</property>
+  </system>
+
   <system file="agile_fixed_wing_outputs"/>
   <system file="agile_fixed_wing_aero"/>
 

@@ -100,6 +100,32 @@
     </contact>
   </ground_reactions>
 
+  <!-- What the software Pixhawk takes from this model for itself (plant/pixhawk_airframe.py), never from
+       the controller's airframes/*.toml: MAV_TYPE, and the nominal figures its Hold/Land controller is
+       tuned with — mass and inertia (as <mass_balance>), k_t and k_q (Table 1, as quadrotor_rotors.xml),
+       the motor range (as quadrotor_outputs.xml), and per rotor its output, position (body FRD, Table 1
+       r1..r4) and the sign of its reaction torque about +z_b (Eq. 66: rotors 1, 2 +z; 3, 4 -z). The
+       mismatch knobs change the physics, not these. -->
+  <system name="pixhawk_airframe">
+    <property value="2">pixhawk/mav-type</property>  <!-- MAV_TYPE_QUADROTOR -->
+    <property value="1.02">pixhawk/mass-kg</property>
+    <property value="0.008737">pixhawk/ixx-kgm2</property>
+    <property value="0.008988">pixhawk/iyy-kgm2</property>
+    <property value="0.017143">pixhawk/izz-kgm2</property>
+    <property value="6.91e-8">pixhawk/kt-N_rpm2</property>
+    <property value="1.12e-9">pixhawk/kq-Nm_rpm2</property>
+    <property value="3000">pixhawk/idle-rpm</property>
+    <property value="10244.5">pixhawk/max-rpm</property>
+    <property value="0">pixhawk/rotor[0]/output</property> <property value="0.1626">pixhawk/rotor[0]/x-m</property>
+    <property value="0.1626">pixhawk/rotor[0]/y-m</property> <property value="1">pixhawk/rotor[0]/yaw-sign</property>
+    <property value="1">pixhawk/rotor[1]/output</property> <property value="-0.1626">pixhawk/rotor[1]/x-m</property>
+    <property value="-0.1626">pixhawk/rotor[1]/y-m</property> <property value="1">pixhawk/rotor[1]/yaw-sign</property>
+    <property value="2">pixhawk/rotor[2]/output</property> <property value="0.1626">pixhawk/rotor[2]/x-m</property>
+    <property value="-0.1626">pixhawk/rotor[2]/y-m</property> <property value="-1">pixhawk/rotor[2]/yaw-sign</property>
+    <property value="3">pixhawk/rotor[3]/output</property> <property value="-0.1626">pixhawk/rotor[3]/x-m</property>
+    <property value="0.1626">pixhawk/rotor[3]/y-m</property> <property value="-1">pixhawk/rotor[3]/yaw-sign</property>
+  </system>
+
   <system file="quadrotor_outputs"/>
   <system file="quadrotor_rotors"/>
 
