@@ -6,7 +6,7 @@ the message's ``crc_extra`` from pymavlink's ``common`` dialect before decoding;
 is counted and the scanner resynchronises one byte later, so a truncated or corrupted frame costs
 only itself, not the valid frames that follow it. Unknown message ids are counted and skipped.
 Incoming MAVLink 2 signatures are skipped (not verified). Packing and decoding are
-:mod:`plant.link_codec` (pymavlink's bytes and message objects, a few times faster); every message
+:mod:`mavcodec` (pymavlink's bytes and message objects, a few times faster); every message
 sent carries the link's next sequence number.
 
 :class:`InProcessLink` is the same interface without bytes: two ends of a pipe that hand message
@@ -22,7 +22,7 @@ from typing import Callable
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from .link_codec import frame_crc_ok, pack, unpack
+from mavcodec import frame_crc_ok, pack, unpack
 from .transport import Transport
 
 _MAP = mavlink.mavlink_map

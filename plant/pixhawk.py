@@ -37,7 +37,7 @@ from pymavlink.dialects.v20 import common as mavlink
 
 from . import pixhawk_streams as streams
 from .estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample
-from .link_codec import constructor
+from mavcodec import constructor
 from .pixhawk_commands import CommandHandler
 from .pixhawk_airframe import PixhawkAirframe
 from .pixhawk_nav import LandDetector, make_nav

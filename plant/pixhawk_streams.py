@@ -19,7 +19,7 @@ import math
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from .link_codec import constructor
+from mavcodec import constructor
 
 M = mavlink
 _odometry = constructor(M.MAVLink_odometry_message)

@@ -19,7 +19,7 @@ from dataclasses import dataclass, fields
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from .codec import frame_crc_ok, unpack
+from mavcodec import frame_crc_ok, unpack
 from .tlog import frame_length
 
 _MAGIC_V2 = 0xFD

@@ -36,7 +36,7 @@ from pymavlink.dialects.v20 import common as mavlink
 
 from ..control.types import State
 from .actuators import N_CONTROLS, ActuatorOutput
-from .codec import pack
+from mavcodec import pack
 from .errors import LinkError
 from .framing import FrameParser, LinkStats
 from .procedures import Procedures

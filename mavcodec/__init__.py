@@ -13,8 +13,9 @@ the same pymavlink message object ``MAVLink.decode`` would (fields, header, ``ge
 sending (``mav.signing.sign_outgoing``) falls back to pymavlink. tests/link/test_codec.py checks
 both directions against pymavlink for every message of the dialect.
 
-(The offboard side has the same module as unicontrol_offboard/link/codec.py: the plant must not
-import the offboard package, see tests/plant/test_no_offboard_import.py.)
+This package belongs to neither side: the offboard link (``unicontrol_offboard.link``) and the plant
+(``plant.link``) both use it, and the plant still never imports ``unicontrol_offboard``
+(tests/plant/test_no_offboard_import.py).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The fast MAVLink codec (unicontrol_offboard/link/codec.py and its twin plant/link_codec.py) against
+"""The fast MAVLink codec (mavcodec, shared by the offboard link and the plant) against
 pymavlink itself: for every message of the common dialect, random field values, the same frame bytes as
 ``msg.pack(mav)`` (with the sequence number advancing) and the same decoded fields and header as
 ``MAVLink.decode``."""
@@ -11,10 +11,9 @@ import struct
 import pytest
 from pymavlink.dialects.v20 import common as mavlink
 
-from plant import link_codec
-from unicontrol_offboard.link import codec
+import mavcodec
 
-CODECS = [pytest.param(codec, id="offboard"), pytest.param(link_codec, id="plant")]
+CODECS = [pytest.param(mavcodec, id="mavcodec")]
 
 
 def _value(rng: random.Random, ftype: str, n: int):
