@@ -76,7 +76,10 @@ class MavlinkLink:
         """Read what the transport has and return the complete, valid messages (maybe none)."""
         out = list(self._pending)
         self._pending.clear()
+        datagram = self.transport.datagram
         for chunk in self.transport.read():
+            if datagram and not self._buf and self._one_frame(chunk, out):
+                continue  # the usual datagram: exactly one intact frame
             self._buf += chunk
             out.extend(self._scan())
             if self.transport.datagram and self._buf:
@@ -95,6 +98,29 @@ class MavlinkLink:
         if not self._pending:
             self._pending.extend(self.poll())
         return self._pending.popleft() if self._pending else None
+
+    def _one_frame(self, chunk: bytes, out: list) -> bool:
+        """If ``chunk`` is exactly one intact MAVLink 2 frame of a known message, decode it into ``out``
+        (True); anything else (False) goes through :meth:`_scan`."""
+        n = len(chunk)
+        if n < 12 or chunk[0] != 0xFD or chunk[2] & ~0x01:
+            return False
+        plen = chunk[1]
+        if n != 12 + plen + (13 if chunk[2] & 0x01 else 0):
+            return False
+        msgid = chunk[7] | (chunk[8] << 8) | (chunk[9] << 16)
+        cls = _MAP.get(msgid)
+        if cls is None or not frame_crc_ok(chunk, 0, 10 + plen, cls.crc_extra):
+            return False  # counted by the scanner
+        try:
+            msg = unpack(chunk, cls)
+        except Exception:  # struct errors on malformed payloads
+            return False
+        st = self.stats
+        st.received += 1
+        st.by_id[msgid] = st.by_id.get(msgid, 0) + 1
+        out.append(msg)
+        return True
 
     def _scan(self) -> list:
         buf, out, pos = self._buf, [], 0
