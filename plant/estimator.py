@@ -56,6 +56,7 @@ from dataclasses import dataclass, field
 
 TICK_US = 4000
 BLOCK_TICKS = 1000  # ticks per block of precomputed errors: 4 s of simulation time
+_MAX_SAMPLES = 4096  # truth samples kept at most (the latency needs a few; time that stands still adds more)
 _TWOPI = 2.0 * math.pi  # as random.gauss
 
 
@@ -343,7 +344,7 @@ class Estimator:
                 self._err.advance(n)
         # keep just enough history for the latency (plus a margin)
         horizon = t - int(self.cfg.delay_s * 1e6) - 50_000
-        while len(buf) > 2 and buf[1].time_us <= horizon:
+        while len(buf) > 2 and buf[1].time_us <= horizon or len(buf) > _MAX_SAMPLES:
             buf.popleft()
 
     def _ticks_at(self, now_us: int) -> int:
@@ -374,10 +375,12 @@ class Estimator:
         if not buf:
             return None
         target = now_us - self._delay_us
-        for s in reversed(buf):
+        if buf[0].time_us > target:
+            return buf[0]
+        for s in reversed(buf):  # the latest few samples: the one wanted is ~delay / exchange period back
             if s.time_us <= target:
                 return s
-        return buf[0]
+        return buf[0]  # pragma: no cover - buf[0] qualifies
 
     def estimate(self, now_us: int) -> Estimate | None:
         """The estimate at ``now_us``. ``now_us`` may lie beyond the latest sample: the errors are those due at

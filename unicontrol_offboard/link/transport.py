@@ -125,6 +125,8 @@ class UdpTransport(_SocketTransport):
             self.sock.close()
             raise TransportError(f"{url.text}: cannot bind UDP socket to {addr[0]}:{addr[1]}: {exc}") from exc
         self._pinned = not self.listen
+        self._poller = select.poll()
+        self._poller.register(self.sock, select.POLLIN)
         self.spin_s = spin_s
         self._spin = 0.0
         self._set_peer(self.peer)
@@ -146,11 +148,14 @@ class UdpTransport(_SocketTransport):
         if data is None and timeout_s > 0.0:
             spin = min(timeout_s, self._spin)
             if spin > 0.0:
-                clock, pause = time.perf_counter, _yield
+                clock, pause, ready = time.perf_counter, _yield, self._poller.poll
                 end = clock() + spin
-                while data is None and clock() < end:
+                while clock() < end:
                     pause()  # let whatever else is runnable on this core go first (a busy machine: the peer)
-                    data = self._recv()
+                    if ready(0):  # (polling the socket does not take its receive lock, as recvfrom would)
+                        data = self._recv()
+                        if data is not None:
+                            break
                 timeout_s -= spin
             if data is None and timeout_s > 0.0 and self._wait_readable(timeout_s):
                 data = self._recv()
