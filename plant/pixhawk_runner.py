@@ -72,6 +72,9 @@ class PixhawkLoop:
         self._ever_engaged = False
         self._rt_wall0 = self._rt_sim0 = 0.0
         self._fds = [l.fileno() for l in self.links if l.fileno() is not None]
+        self._poller = select.poll()
+        for fd in self._fds:
+            self._poller.register(fd, select.POLLIN)
         self.step()  # one exchange: the pixhawk has sensors and an estimate from the start
         self._rebase()
 
@@ -129,10 +132,10 @@ class PixhawkLoop:
     def _wait(self, timeout: float, spin: bool = False) -> None:
         """Sleep until a link has input or ``timeout``; with ``spin``, poll for up to ``spin_s`` first."""
         if spin and self.spin_s > 0 and self._fds and timeout > 0:
-            fds, clock, pause = self._fds, time.perf_counter, _yield
+            ready, clock, pause = self._poller.poll, time.perf_counter, _yield
             end = clock() + min(timeout, self.spin_s)
             while clock() < end:
-                if select.select(fds, [], [], 0)[0]:
+                if ready(0):
                     return
                 pause()  # a busy machine: let the runnable processes (the peer) go first
             timeout -= self.spin_s

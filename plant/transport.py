@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import errno
 import os
+import select
 import socket
 import termios
 import tty
@@ -164,6 +165,8 @@ class UdpTransport(Transport):
             self._sock.close()
             raise TransportError(f"{url}: cannot bind {bind_host}:{bind_port}: {e}") from e
         self._sock.setblocking(False)
+        self._poller = select.poll()
+        self._poller.register(self._sock, select.POLLIN)
         self.local_port = self._sock.getsockname()[1]
         self.bind_host = bind_host
         self.remote = remote
@@ -178,7 +181,8 @@ class UdpTransport(Transport):
 
     def read(self) -> list[bytes]:
         chunks = []
-        while True:
+        ready = self._poller.poll
+        while ready(0):  # (an empty poll costs less than a failed recvfrom and its exception)
             try:
                 data, addr = self._sock.recvfrom(65536)
             except BlockingIOError:

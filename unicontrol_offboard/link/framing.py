@@ -73,9 +73,30 @@ class FrameParser:
             self._stats.bad_frames += 1
             self._resync = True
 
+    def _one_frame(self, data: bytes) -> list | None:
+        """The usual datagram — exactly one intact MAVLink 2 frame of a known message — decoded without the
+        scanner; None for anything else (the scanner then counts what is wrong)."""
+        n = len(data)
+        if n < 12 or data[0] != _MAGIC_V2 or data[2] & ~0x01 or n != 12 + data[1] + (13 if data[2] & 0x01 else 0):
+            return None
+        cls = _MAP.get(data[7] | (data[8] << 8) | (data[9] << 16))
+        if cls is None or not frame_crc_ok(data, 0, 10 + data[1], cls.crc_extra):
+            return None
+        try:
+            msg = unpack(bytes(data), cls)
+        except Exception:  # a payload pymavlink cannot represent (hostile bytes)
+            return None
+        self._resync = False
+        self._stats.frames_in += 1
+        return [(msg, msg._msgbuf)]
+
     def feed(self, data: bytes, datagram: bool) -> list:
         """Return ``[(msg, frame_bytes), …]`` for the good frames in ``data`` (plus carried-over bytes)."""
         stats = self._stats
+        if datagram and not self._buf:
+            one = self._one_frame(data)
+            if one is not None:
+                return one
         if self._buf:
             self._buf += data
             buf = self._buf

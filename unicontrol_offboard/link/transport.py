@@ -144,7 +144,7 @@ class UdpTransport(_SocketTransport):
         return self.sock.getsockname()
 
     def read(self, timeout_s: float) -> bytes:
-        data = self._recv()
+        data = self._recv() if self._poller.poll(0) else None  # (an empty poll is cheaper than a failed recv)
         if data is None and timeout_s > 0.0:
             spin = min(timeout_s, self._spin)
             if spin > 0.0:
