@@ -7,7 +7,8 @@ from __future__ import annotations
 import math
 import random
 
-from plant.estimator import TICK_US, Estimator, EstimatorConfig, LocalTangent, TruthSample, _normals
+from plant.estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample
+from plant.estimator_errors import TICK_US, _normals
 
 HOME = (45.5048, -73.5772, 30.0)
 
@@ -33,9 +34,11 @@ class _Reference:
         tv = c.pos_tau_s / 6.0
         sd_v = lambda sd: sd / (c.pos_tau_s * math.sqrt(tv / (c.pos_tau_s + tv)))  # noqa: E731
         tilt, yaw = math.radians(c.tilt_sd_deg), math.radians(c.yaw_sd_deg)
-        sx_t, sx_y = tilt * math.sqrt((c.att_tau_s + 1.0) / c.att_tau_s), yaw * math.sqrt((c.yaw_tau_s + 1.0) / c.yaw_tau_s)
+        sx_t = tilt * math.sqrt((c.att_tau_s + 1.0) / c.att_tau_s)
+        sx_y = yaw * math.sqrt((c.yaw_tau_s + 1.0) / c.yaw_tau_s)
         self.c, self.g, self.dt = c, g, dt
-        self.gv_ne, self.gv_d, self.g_v = gm(sd_v(c.pos_ne_sd_m), tv), gm(sd_v(c.pos_d_sd_m), tv), gm(c.vel_sd_m_s, c.vel_tau_s)
+        self.gv_ne, self.gv_d = gm(sd_v(c.pos_ne_sd_m), tv), gm(sd_v(c.pos_d_sd_m), tv)
+        self.g_v = gm(c.vel_sd_m_s, c.vel_tau_s)
         self.g_t, self.g_y = gm(sx_t, c.att_tau_s), gm(sx_y, c.yaw_tau_s)
         self.k = 1.0 - math.exp(-dt / 1.0)
         self.v = [g(0.0, sd_v(c.pos_ne_sd_m)) for _ in range(2)]
