@@ -18,6 +18,8 @@
 from __future__ import annotations
 
 import argparse
+import os
+import select
 import sys
 import time
 from pathlib import Path
@@ -99,15 +101,17 @@ def bench_pixhawk_lockstep(airframe: str, seconds: float) -> tuple[float, float]
     mav = M.MAVLink(None, 245, 191)
     peer = None
 
+    poller = select.poll()
+    poller.register(sock, select.POLLIN)
+
     def recv(timeout_s: float = 10.0):
         nonlocal peer
         end = time.perf_counter() + timeout_s
         while time.perf_counter() < end:
-            try:
+            if poller.poll(0):
                 data, peer = sock.recvfrom(65536)
                 return data
-            except BlockingIOError:
-                pass
+            os.sched_yield()  # as the offboard link's busy-poll: on a shared core the plant goes first
         return None
 
     def send(msg):
