@@ -107,10 +107,13 @@ def test_armed_full_throttle_climbs_and_disarmed_stays_idle():
         alt_disarmed = srv.plant.truth.alt_msl_m
         _lockstep_run(peer, 250, controls=[1.0] * 4, armed=True)  # 1 s at full throttle
         alt_armed = srv.plant.truth.alt_msl_m
+        # read before the peer leaves: a disconnect resets the bridge's lockstep (run_hil); every actuator
+        # message of the armed run carried armed + lockstep, so these are settled here whatever the timing
+        armed, lockstep = srv.bridge.armed, srv.bridge.lockstep
         peer.close()
     assert abs(alt_disarmed - HOME_ALT) < 0.2
     assert alt_armed - HOME_ALT > 1.0
-    assert srv.bridge.armed and srv.bridge.lockstep
+    assert armed and lockstep
 
 
 def test_channel_map_nan_and_range_are_clamped_and_counted():
