@@ -52,7 +52,9 @@ def _parser() -> argparse.ArgumentParser:
     head, _, rest = __doc__.partition("\n\n")
     p = argparse.ArgumentParser(prog="unicontrol-plant", description=head, epilog=rest.replace("``", ""),
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--airframe", required=True, help="airframe name (airframes/NAME.toml)")
+    p.add_argument("--airframe", required=True,
+                   help="JSBSim model to fly: airframes/jsbsim/aircraft/NAME/NAME.xml (quadrotor, agile_fixed_wing); "
+                        "the plant never reads the controller's airframes/*.toml")
     p.add_argument("--mode", choices=("pixhawk", "hil"), default="pixhawk")
     p.add_argument("--mavlink", default="udpout:127.0.0.1:14540", help="offboard link URL (pixhawk mode)")
     p.add_argument("--gcs", default="udpout:127.0.0.1:14550", help="ground-station link URL or 'none'")

@@ -66,3 +66,20 @@ def test_the_autopilot_figures_come_from_the_model_and_bad_ones_name_the_file(tm
     with pytest.raises(PlantModelError) as err:
         from_model(Plant(PlantConfig(airframe="quadrotor", initial="air:5:0", model_root=str(tmp_path / "m"))).info)
     assert "quadrotor.xml" in str(err.value) and "pixhawk/rotor[2]/output" in str(err.value)
+
+
+def test_airframe_help_names_the_jsbsim_files_the_plant_really_loads():
+    """``--airframe``'s help says where the model comes from; every name it offers is a model the plant
+    knows (physics.AIRFRAMES) with its JSBSim file in place, and it points at no airframes/NAME.toml."""
+    import re
+
+    from plant.cli import _parser
+    from plant.physics import AIRFRAMES
+
+    action = next(a for a in _parser()._actions if "--airframe" in a.option_strings)
+    assert "airframes/jsbsim/aircraft/NAME/NAME.xml" in action.help
+    assert "airframes/NAME.toml" not in action.help
+    offered = re.search(r"\(([^)]*)\)", action.help).group(1).split(", ")
+    assert sorted(offered) == sorted(AIRFRAMES)
+    for name in offered:
+        assert (MODEL_ROOT / "aircraft" / name / f"{name}.xml").is_file(), name
