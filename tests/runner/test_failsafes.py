@@ -85,8 +85,8 @@ def test_nan_state_sends_the_safe_output_and_aborts(vehicle, tmp_path):
     assert vehicle.mode_commands()[-1] == (4, 3)
 
 
-@pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, None)])
-def test_signal_leaves_offboard_and_writes_the_report(vehicle, tmp_path, sig, code):
+@pytest.mark.parametrize("sig, code, name", [(signal.SIGINT, 130, "SIGINT"), (signal.SIGTERM, 143, "SIGTERM")])
+def test_signal_leaves_offboard_and_writes_the_report(vehicle, tmp_path, sig, code, name):
     mission, out, args = fly_against(vehicle, tmp_path, "--yes")
     proc = start_fly(mission, *args)
     try:
@@ -94,15 +94,12 @@ def test_signal_leaves_offboard_and_writes_the_report(vehicle, tmp_path, sig, co
         proc.send_signal(sig)
     finally:
         done = finish(proc)
-    if code is not None:
-        assert done.returncode == code, done.stderr
-    else:
-        assert done.returncode not in (0, 1, 2), done.stderr  # "interrupted", not "criteria failed"
+    assert done.returncode == code, done.stderr  # 128 + signal: "interrupted", not "criteria failed"
     assert "Traceback" not in done.stderr
     assert vehicle.mode_commands()[-1] == (4, 3)  # DO_SET_MODE AUTO.LOITER (Hold)
     assert vehicle.main_mode == 4
     r = read_report(out)
-    assert r["completed"] is False and "interrupted" in r["abort_reason"]
+    assert r["completed"] is False and r["abort_reason"] == f"interrupted ({name})"
     rows, msgs = assert_logs_readable(out, min_rows=50)  # ~0.6 s at 200 Hz were flown
     # the report knows the partial flight (a signal between a step's send and its log line: one step apart) ...
     assert abs(len(rows) - r["control_steps"]) <= 1

@@ -65,7 +65,7 @@ def test_sigterm_during_an_embedded_sil_flight(tmp_path):
         proc.send_signal(signal.SIGTERM)
     finally:
         done = finish(proc)
-    assert done.returncode not in (0, 1, 2), done.stderr  # interrupted: 130, not "criteria failed"
+    assert done.returncode == 143, done.stderr  # interrupted by SIGTERM (128 + 15), not "criteria failed"
     assert "Traceback" not in done.stderr
     assert not pid_alive(plant_pid), "the SIL plant outlived fly"
     r = read_report(out)

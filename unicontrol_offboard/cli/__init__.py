@@ -45,8 +45,8 @@ def main(argv: list[str] | None = None) -> int:
     except UsageError as exc:
         print(f"unicontrol: error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        return 130
+    except KeyboardInterrupt as exc:  # 128 + signal: 130 SIGINT, 143 SIGTERM (runner.flight.Terminated)
+        return getattr(exc, "exit_code", 130)
 
 
 if __name__ == "__main__":

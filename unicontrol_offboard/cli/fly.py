@@ -4,7 +4,8 @@ Without ``--connect`` it starts the embedded software HIL (software Pixhawk + JS
 on free ports) and stops it afterwards. With ``--connect URL`` it flies whatever is there (a Pixhawk over
 serial, PX4 SITL over UDP) and asks before arming unless ``--yes``.
 
-Exit status: 0 the mission's criteria pass, 1 they do not (or the flight aborted), 2 bad input.
+Exit status: 0 the mission's criteria pass, 1 they do not (or the flight aborted), 2 bad input,
+130 interrupted by SIGINT (Ctrl-C), 143 by SIGTERM — both after leaving offboard and writing log and report.
 """
 
 from __future__ import annotations
@@ -53,6 +54,7 @@ def _parse_sets(items: list[str]) -> dict:
 
 def run(args: argparse.Namespace) -> int:
     from . import UsageError
+    from ..runner.flight import Terminated
     from ..runner.session_flow import FlightSetup, execute
 
     try:
@@ -79,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
     )
 
     def on_term(signum, frame):
-        raise KeyboardInterrupt
+        raise Terminated  # handled like Ctrl-C, exit status 143
 
     old = signal.signal(signal.SIGTERM, on_term)
     try:

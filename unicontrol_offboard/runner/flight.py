@@ -6,7 +6,8 @@ on hardware. dt comes from the states' own timestamps. Failsafes:
 * no new state for longer than ``state_timeout_s`` (default 100 ms) → stop commanding, abort;
 * a non-finite value anywhere (state, controller, allocation) → send the safe output (motors idle,
   surfaces neutral), abort;
-* SIGINT/SIGTERM → leave offboard, flush and close the logs (the caller's ``finally``).
+* SIGINT/SIGTERM → leave offboard, flush and close the logs (the caller's ``finally``); exit status
+  128 + signal: 130 for SIGINT, 143 for SIGTERM (:class:`Terminated`).
 """
 
 from __future__ import annotations
@@ -23,6 +24,21 @@ from ..frames import qconj, qmul, rotation_angle
 from ..missions.loader import Mission
 from ..missions.segments import SegmentContext
 from .csvlog import FlightLog
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised (by the CLI's handler) as a KeyboardInterrupt so that every path that handles Ctrl-C —
+    leave offboard, flush and close the logs, write the report — handles it the same way. Only the exit
+    status differs: 128 + signal number, 143 for SIGTERM (130 for SIGINT)."""
+
+    signal_name = "SIGTERM"
+    exit_code = 143
+
+
+def interrupt_exit(exc: KeyboardInterrupt) -> tuple[str, int]:
+    """(signal name, exit status) for an interrupt: SIGTERM → 143 when it is a :class:`Terminated`,
+    else SIGINT → 130."""
+    return getattr(exc, "signal_name", "SIGINT"), getattr(exc, "exit_code", 130)
 
 
 class FlightAborted(RuntimeError):
@@ -162,7 +178,7 @@ def fly_mission(link, mission: Mission, airframe: Airframe, log: FlightLog, *, s
         exc.result = res
         raise
     except KeyboardInterrupt as exc:  # SIGINT, or SIGTERM turned into one by the CLI: keep what was flown
-        res.abort_reason = "interrupted (SIGINT/SIGTERM)"
+        res.abort_reason = f"interrupted ({interrupt_exit(exc)[0]})"
         exc.result = res
         raise
     finally:

@@ -14,7 +14,7 @@ from ..link.errors import LinkError, VehicleTimeout
 from ..link.session import Session
 from ..missions.loader import Mission
 from .csvlog import FlightLog
-from .flight import FlightAborted, FlightResult, StatusLine, fly_mission, safe_output
+from .flight import FlightAborted, FlightResult, StatusLine, fly_mission, interrupt_exit, safe_output
 from .report import build_report, summary_table, write_report
 from .sil import SilPlant
 
@@ -116,9 +116,9 @@ def execute(setup: FlightSetup) -> int:
             status.event(f"aborted: {exc.reason}")
     except KeyboardInterrupt as exc:
         result = getattr(exc, "result", result)  # the partial flight, when it was interrupted in the air
-        result.abort_reason = "interrupted (SIGINT/SIGTERM)"
-        status.event("interrupted: leaving offboard, closing logs")
-        exit_code = 130
+        signame, exit_code = interrupt_exit(exc)  # 130 SIGINT, 143 SIGTERM (128 + signal)
+        result.abort_reason = f"interrupted ({signame})"
+        status.event(f"interrupted ({signame}): leaving offboard, closing logs")
     except SilPlantExited as exc:
         result.abort_reason = str(exc)
         print(f"unicontrol: error: {exc}", file=sys.stderr)
@@ -151,6 +151,6 @@ def execute(setup: FlightSetup) -> int:
     if not setup.quiet:
         print(summary_table(report))
         print(f"log: {out / 'flight.csv'}  tlog: {out / 'flight.tlog'}  report: {out / 'report.json'}")
-    if exit_code in (2, 130):
+    if exit_code in (2, 130, 143):
         return exit_code
     return 0 if report["passed"] else 1
