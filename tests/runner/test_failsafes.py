@@ -4,6 +4,7 @@ NaN, the operator interrupts, or nobody is there to confirm arming."""
 
 from __future__ import annotations
 
+import json
 import math
 import signal
 
@@ -109,9 +110,16 @@ def test_signal_leaves_offboard_and_writes_the_report(vehicle, tmp_path, sig, co
 
 
 def test_connect_without_yes_and_without_a_terminal_refuses_to_arm(vehicle, tmp_path):
-    mission, out, args = fly_against(vehicle, tmp_path)
+    report_path = tmp_path / "asked" / "report.json"
+    mission, out, args = fly_against(vehicle, tmp_path, "--report", report_path)
     proc = run_fly(mission, *args)  # stdin is /dev/null: no terminal to ask on
     assert proc.returncode == 1
+    # a report was asked for: it is written, and says that nothing was flown and why
+    asked = json.loads(report_path.read_text(encoding="utf-8"))
+    assert asked == read_report(out)
+    assert asked["completed"] is False and asked["passed"] is False
+    assert asked["abort_reason"] == "not confirmed" and asked["control_steps"] == 0
+    assert asked["criteria"] and not any(c["passed"] for c in asked["criteria"])
     assert "--yes" in proc.stderr and "Traceback" not in proc.stderr
     assert vehicle.command_longs(), "it never talked to the vehicle (the test would prove nothing)"
     assert not vehicle.arm_commands() and not vehicle.armed

@@ -49,6 +49,10 @@ def _confirm(link, setup: FlightSetup) -> bool:
     return answer.strip().lower() in ("y", "yes")
 
 
+class NotConfirmed(Exception):
+    """``--connect`` without ``--yes``: nobody confirmed arming (the answer was no, or there is no terminal)."""
+
+
 class SilPlantExited(RuntimeError):
     """The embedded plant exited before the link came up (exit status 2: it refused its options)."""
 
@@ -102,8 +106,7 @@ def execute(setup: FlightSetup) -> int:
         status.event(f"connected: {link.vehicle}")
         link.request_streams(rate_hz=setup.rate_hz)
         if setup.connect is not None and not _confirm(link, setup):
-            result.abort_reason = "not confirmed"
-            return 1
+            raise NotConfirmed  # never armed; the report (completed/passed false) is still written below
         link.hold_setpoint(safe)
         link.arm()
         link.start_offboard(safe)
@@ -119,6 +122,9 @@ def execute(setup: FlightSetup) -> int:
         signame, exit_code = interrupt_exit(exc)  # 130 SIGINT, 143 SIGTERM (128 + signal)
         result.abort_reason = f"interrupted ({signame})"
         status.event(f"interrupted ({signame}): leaving offboard, closing logs")
+    except NotConfirmed:
+        result.abort_reason = "not confirmed"
+        status.event("not confirmed: not arming")
     except SilPlantExited as exc:
         result.abort_reason = str(exc)
         print(f"unicontrol: error: {exc}", file=sys.stderr)
