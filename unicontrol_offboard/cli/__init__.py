@@ -24,7 +24,7 @@ def _commands():
     import importlib
 
     mods = []
-    for name in ("check_gains", "allocate", "fly"):
+    for name in ("check_gains", "allocate", "fly", "sweep"):
         try:
             mods.append(importlib.import_module(f"{__name__}.{name}"))
         except ModuleNotFoundError as exc:
