@@ -1,13 +1,18 @@
 """``unicontrol fly`` on bad input: exit 2, a message naming the file and the key (or line), no traceback.
 
-Mission files are broken one way each (a copy of a valid short hover mission); SIL options that the plant
-refuses (``--wind``, ``--plant-set``) end the run with exit 2 and the plant's own message."""
+Mission files are broken one way each (a copy of a valid short hover mission); a bad wind spec (``[sil] wind``
+or ``--wind``) is refused before anything starts, by a check held to the plant's own parser; SIL options that
+only the plant can judge (``--plant-set``) end the run with exit 2 and the plant's own message."""
 
 from __future__ import annotations
 
 import json
 
 import pytest
+
+from plant.wind import WindSpecError as PlantWindSpecError
+from plant.wind import parse_wind
+from unicontrol_offboard.missions.wind_spec import WindSpecError, check_wind_spec
 
 from .helpers import run_fly, write_mission
 
@@ -29,6 +34,8 @@ def assert_usage_error(proc, *needles):
     ("maneuver = true", 'maneuver = "yes"', "segment[0].maneuver"),
     ('airframe = "quadrotor"', 'airframe = "blimp"', "mission.airframe"),  # unknown airframe
     ("max = 2.0", "most = 2.0", "criterion[0]"),
+    ('wind = "none"', 'wind = "gale:9"', "sil.wind"),  # a wind spec the plant would refuse
+    ('wind = "none"', 'wind = "turb:3:9"', "sil.wind"),  # severity out of 0..7
 ])
 def test_malformed_mission_exit_2_names_file_and_key(tmp_path, old, new, key):
     good = write_mission(tmp_path / "m.toml").read_text()
@@ -39,6 +46,8 @@ def test_malformed_mission_exit_2_names_file_and_key(tmp_path, old, new, key):
     assert_usage_error(proc, str(bad), key)
     if key == "mission.airframe":
         assert "blimp" in proc.stderr
+    if key == "sil.wind":
+        assert new.split('"')[1] in proc.stderr  # the bad term itself
     assert not (tmp_path / "out").exists()  # nothing was started
 
 
@@ -47,8 +56,39 @@ def test_missing_mission_file(tmp_path):
     assert_usage_error(proc, "nope.toml", "no such mission file")
 
 
+@pytest.mark.parametrize("spec", ["gale", "turb:x", "steady:1:2", "gust:2:0", "turb:3+turb:4"])
+def test_bad_wind_option_exit_2_names_wind_and_starts_nothing(tmp_path, spec):
+    mission = write_mission(tmp_path / "m.toml")
+    proc = run_fly(mission, "--log-dir", tmp_path / "out", "--timeout", "30", "--wind", spec)
+    assert_usage_error(proc, "--wind", repr(spec))
+    assert "SIL plant" not in proc.stderr  # refused by fly itself, not by a plant that started and exited
+    assert not (tmp_path / "out").exists()
+
+
+GOOD_WIND = ["none", "", "  Calm ", "steady:3:0:0", "STEADY: 0 : 4 : 0", "turb:3", "turb:6:4", "turb:0:0:4",
+             "turb:3:2.0:3.7", "gust:2", "gust:2:5:1", "gust:0", "steady:3:0:0+turb:6+gust:2", "turb:3+steady:1:1:1"]
+BAD_WIND = ["gale", "steady", "steady:1:2", "steady:1:2:3:4", "steady:a:0:0", "steady:inf:0:0", "turb:nan",
+            "turb:-1", "turb:3:8", "turb:3:2.5", "turb:3:-1", "turb:3:3:5", "turb:3:3:3:3", "gust:-1", "gust:2:0",
+            "gust:2:5:0", "gust:2:-5", "turb:3+turb:4", "steady:1:0:0+steady:2:0:0", "turb:3+", "+", "none+turb:3"]
+
+
+@pytest.mark.parametrize("spec", GOOD_WIND + BAD_WIND)
+def test_the_wind_check_agrees_with_the_plants_parser(spec):
+    """unicontrol_offboard may not import plant/, so it checks the grammar itself: held to plant.wind here."""
+    try:
+        parse_wind(spec)
+        plant_ok = True
+    except PlantWindSpecError:
+        plant_ok = False
+    try:
+        check_wind_spec(spec)
+        ours_ok = True
+    except WindSpecError:
+        ours_ok = False
+    assert ours_ok == plant_ok == (spec in GOOD_WIND)
+
+
 @pytest.mark.parametrize("args, needle", [
-    (["--wind", "gale"], "gale"),  # the plant refuses the spec at once
     (["--plant-set", "nonsense=1"], "nonsense"),
     (["--plant-set", "thrust_scale=abc"], "thrust_scale"),
     (["--plant-set", "thrust_scale"], "NAME=VALUE"),  # refused by the command line itself

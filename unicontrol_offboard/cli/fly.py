@@ -17,6 +17,7 @@ from pathlib import Path
 
 from ..airframe import AirframeError, load_airframe
 from ..missions.loader import MissionError, load_mission
+from ..missions.wind_spec import WindSpecError, check_wind_spec
 
 
 def add_parser(sub) -> None:
@@ -68,6 +69,11 @@ def run(args: argparse.Namespace) -> int:
                     if given]
         if sil_only:  # silently ignoring them would fly a real vehicle in conditions the user did not ask for
             raise UsageError(f"{', '.join(sil_only)}: only for the embedded SIL, not with --connect")
+    if args.wind is not None:
+        try:
+            check_wind_spec(args.wind)
+        except WindSpecError as exc:
+            raise UsageError(f"--wind {args.wind!r}: {exc}") from None
     if args.rate is not None and not 10.0 <= args.rate <= 1000.0:
         raise UsageError("--rate must be in [10, 1000] Hz")
     sets = dict(mission.sil.plant_set)

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from ..airframe import AirframeError, load_airframe
 from .segments import SEGMENT_KINDS, SEGMENT_OPTIONAL, Segment
+from .wind_spec import WindSpecError, check_wind_spec
 
 MISSIONS_DIR = Path(__file__).resolve().parent.parent.parent / "missions"
 GAIN_KEYS = ("K_pp", "K_pd", "K_ap", "K_ad", "K_v", "K_hp", "K_hi", "mu")
@@ -128,6 +129,11 @@ def load_mission(name_or_path: str | Path) -> Mission:
         if not isinstance(v, typ) or (typ is int and isinstance(v, bool)):
             raise MissionError(p, f"sil.{k}", f"wrong type {type(v).__name__}")
         sil_kw[k] = float(v) if k == "physics_hz" else v
+    if "wind" in sil_kw:
+        try:
+            check_wind_spec(sil_kw["wind"])  # the plant's grammar: refused here, not by a plant that exits at start
+        except WindSpecError as exc:
+            raise MissionError(p, "sil.wind", str(exc)) from None
     sil = SilOptions(**sil_kw)
 
     segs_d = data.get("segment")
