@@ -119,7 +119,9 @@ def test_flight_without_report_is_a_listed_failure(tmp_path):
     proc = run_sweep("quad_hover", "--seeds", "1", "--flight-timeout", "0.2", "--log-dir", tmp_path / "logs",
                      "--json", out)
     assert proc.returncode == 1, (proc.stdout, proc.stderr)
-    fl = json.loads(out.read_text())["missions"]["quad_hover"]["flights"]["1"]
+    s = json.loads(out.read_text())["missions"]["quad_hover"]
+    fl = s["flights"]["1"]
+    assert all(r["no_value"] == [1] and r["passed"] == 0 and r["median"] is None for r in s["criteria"])
     assert fl["crashed"] and not fl["passed"] and fl["exit_code"] != 0
     assert f"seed 1: crashed or no report, exit {fl['exit_code']}: stopped after 0.2 s wall" in proc.stdout
     assert "0/1" in proc.stdout

@@ -193,6 +193,7 @@ def summarise(mission, flights: list[Flight]) -> dict:
             "values": {str(s): v for s, v in by_seed.items()},
             "min": min(nums) if nums else None, "median": statistics.median(nums) if nums else None,
             "max": max(nums) if nums else None, "worst_seed": worst,
+            "no_value": [seed for seed, v in by_seed.items() if v is None],  # not in min / median / max
         })
     rtf = [v for v in (_finite(f.report.get("realtime_factor")) for f in flights if not f.crashed) if v is not None]
     return {
@@ -218,7 +219,8 @@ def print_table(name: str, s: dict) -> None:
     for r in s["criteria"]:
         op = "≤" if r["comparator"] == "max" else "≥"
         print(f"  {r['name']:<{w}}  {op} {r['limit']:>9.3f}  {str(r['passed']) + '/' + str(n):>5}  "
-              f"{_fmt(r['min']):>9}  {_fmt(r['median']):>9}  {_fmt(r['max']):>9}  seed {r['worst_seed']}")
+              f"{_fmt(r['min']):>9}  {_fmt(r['median']):>9}  {_fmt(r['max']):>9}  seed {r['worst_seed']}"
+              + (f" (no value: seed {', '.join(map(str, r['no_value']))})" if r["no_value"] else ""))
     rtf = s["median_realtime_factor"]
     print(f"  all criteria passed: {s['seeds_passed']}/{n} seeds; median realtime_factor "
           + ("n/a" if rtf is None else f"{rtf:.1f}×"))
