@@ -27,20 +27,27 @@ MISSIONS = ["quad_hover", "quad_rolling_flip_case1", "quad_rolling_flip_case2", 
 TURBULENCE = {"quad": "turb:3:4", "fw": "turb:6:4"}
 CASES = [(m, "calm") for m in MISSIONS] + [(m, "turbulence") for m in MISSIONS]
 
+# Every case flies seed 1. The spread over seeds is measured with `unicontrol sweep MISSION --seeds 1-8
+# [--wind SPEC]` (README, "Robustness across seeds"); the figures in brackets below are from that command.
 KNOWN_GAPS = {
     ("fw_aggressive_turnaround", "calm", "forward_travel_m"):
-        "3.26 m > 3 m: the pitch-up is authority-limited (elevator saturated and thrust at maximum from the "
-        "first step); the plant's elevator power is 0.65-0.71x the Table 1 model's",
+        "3.26 m > 3 m [0/8 seeds, 3.24-3.27 m]: the pitch-up reaches 90 deg at 0.32 s as the paper's does "
+        "(elevator saturated and thrust at maximum from the first step) but the aircraft covers 2.7 m by then",
     ("quad_hover", "turbulence", "max_position_error_m"):
-        "~0.19 m > 0.1 m in Dryden turbulence: the paper's PD position law has no integral term",
-    ("fw_rolling_harrier", "turbulence", "max_cross_track_error_m"): "~1.1 m > 1 m in turbulence",
+        "0.14 m > 0.1 m in Dryden turbulence [1/8 seeds]: the paper's PD position law has no integral term, and "
+        "the stiffer gains that would hold 0.1 m tilt the vehicle past the 1 deg attitude criterion",
+    ("fw_rolling_harrier", "turbulence", "max_cross_track_error_m"):
+        "~1.1 m > 1 m in turbulence [6/8 seeds pass this one; all five criteria on 1/8]",
 }
 BORDERLINE = {("fw_aggressive_turnaround", "calm", "forward_travel_m"),
               ("fw_rolling_harrier", "turbulence", "max_cross_track_error_m")}
 # The turnaround in moderate turbulence: the roll-out starts at ~2 m/s airspeed, where only the slipstream
 # gives authority; the gusts leave a large yaw error that the controller tries to remove about the body z
 # axis (rudder saturated, thrust held at maximum to raise the slipstream), and the aircraft dives off
-# heading instead of rolling out (heading change ~130°). Every criterion of that flight but one fails.
+# heading instead of rolling out (heading change ~130°), then stays there: at 15-17 m/s the rudder cannot
+# yaw the aircraft against its directional stability, and the quaternion law never banks to turn.
+# [0/8 seeds pass all; heading 4/8, lateral 4/8.] Rolling out about the nose instead of onto the reversed
+# heading, or switching to the roll-out nearer inverted level (15-20°), was tried and is worse (calm too).
 for _metric in ("heading_change_deg", "turnaround_time_s", "forward_travel_m", "lateral_travel_m",
                 "altitude_change_m"):
     KNOWN_GAPS[("fw_aggressive_turnaround", "turbulence", _metric)] = (
