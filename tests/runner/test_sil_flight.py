@@ -124,8 +124,9 @@ def test_csv_one_row_per_control_step_at_the_control_rate(flights):
     assert sum(abs(d - period) > 1e-4 for d in dts) <= 1, sorted(round(d, 6) for d in dts if abs(d - period) > 1e-4)
     assert [float(row["dt_s"]) for row in rows[1:]] == pytest.approx(dts, abs=1e-5)  # dt is the states' own
     for row in rows:
-        values = [float(row[c]) for c in header if c not in ("phase",)]
+        values = [float(row[c]) for c in header if c not in ("phase", "line_cross_m")]
         assert all(math.isfinite(v) for v in values)
+        assert math.isnan(float(row["line_cross_m"]))  # a hover has no line: "not applicable", never a 0
         for n in motors:
             assert 0.0 <= float(row[f"u_{n}"]) <= 1.0
             assert float(row[f"act_{n}"]) > 0.0  # physical motor speed (RPM) of a hovering quadrotor

@@ -101,9 +101,12 @@ def compute_metrics(log: dict, kind: str) -> dict:
         out["flip_time_s"] = float(t[done[0]] - t0) if done.size else math.nan
 
     if kind in ("line", "rolling_harrier"):
-        h = np.radians(log.get("line_heading_deg", np.zeros(len(t))))
         d = p - p_ref
-        cross = -d[:, 0] * np.sin(h) + d[:, 1] * np.cos(h)
+        if "line_cross_m" in log:  # signed distance from the line itself (also while turning onto it)
+            cross = np.asarray(log["line_cross_m"], dtype=float)
+        else:
+            h = np.radians(log.get("line_heading_deg", np.zeros(len(t))))
+            cross = -d[:, 0] * np.sin(h) + d[:, 1] * np.cos(h)
         out["max_cross_track_error_m"] = float(np.abs(cross[i0:i1 + 1]).max())
         out["max_altitude_error_m"] = float(np.abs(d[i0:i1 + 1, 2]).max())
         e_now = euler_deg(q)[i0:i1 + 1, 0]

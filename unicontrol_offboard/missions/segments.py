@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass, field
 
 from ..control.types import Reference, State
+from .capture import TurnCapture
 from ..frames import Vec3, euler_from_q, q_from_euler, qconj, qmul, rotation_angle, to_body, to_inertial
 
 
@@ -172,9 +173,27 @@ class Segment:
         self.distance = self.params.get("distance_m")
         _, self.along0, _ = self.line.project(self.p0)
         self.hold = None
+        # a fixed-wing turns onto a line by banking (capture.py); a rolling line or a quadrotor never needs to
+        bank = self.params.get("turn_bank_deg", 45.0)
+        self.capture = (TurnCapture(bank_max_rad=math.radians(bank))
+                        if self.ctx.hover_pitch_rad > 0.0 and self.roll_rate == 0.0 and bank > 0.0 else None)
 
     def _ref_line(self, t: float, st: State) -> Reference:
-        p_ref, _, _ = self.line.project(st.p_i)
+        p_ref, _, cross = self.line.project(st.p_i)
+        if self.capture is not None:
+            v = st.v_b
+            turn = self.capture.update(t, self.line.heading_rad, cross, heading_of(st.q, self.ctx.hover_pitch_rad),
+                                       math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]))
+            if turn is not None:
+                # horizontal position is not referenced while turning onto the line (only its altitude); the
+                # log's line columns keep the cross-track error measurable (metrics.py)
+                self.phase = "capture"
+                bank, psi, rate = turn
+                q = q_from_euler(bank, self.pitch, psi)
+                v_r = to_body(q, (self.speed * math.cos(psi), self.speed * math.sin(psi), 0.0))
+                return Reference(p_i=(st.p_i[0], st.p_i[1], self.line.origin[2]), q=q, v_r=v_r,
+                                 omega_r=to_body(q, (0.0, 0.0, rate)), position_control=self.position_control)
+            self.phase = self.kind
         phi = math.remainder(self.roll_rate * t, 2 * math.pi)
         q = q_from_euler(phi, self.pitch, self.line.heading_rad)
         h = self.line.heading_rad
@@ -236,7 +255,8 @@ SEGMENT_OPTIONAL = {
     "hover": ("position_m", "yaw_deg"),
     "takeoff": ("climb_rate_m_s", "settle_s", "duration_s"),
     "rolling_flip": ("turns", "recover_s", "duration_s"),
-    "line": ("pitch_deg", "heading_deg", "origin", "distance_m", "duration_s", "roll_rate_deg_s"),
+    "line": ("pitch_deg", "heading_deg", "origin", "distance_m", "duration_s", "roll_rate_deg_s",
+             "turn_bank_deg"),
     "rolling_harrier": ("pitch_deg", "heading_deg", "origin", "duration_s"),
     "turnaround": ("exit_pitch_deg", "switch_pitch_deg", "inverted_tolerance_deg"),
 }

@@ -19,7 +19,7 @@ def columns(output_names: tuple[str, ...]) -> list[str]:
             "theta_x_rad", "theta_y_rad", "theta_z_rad", "e_x_rad", "e_y_rad", "e_z_rad",
             "f_c_n", "m_c_x_nm", "m_c_y_nm", "m_c_z_nm",
             "achieved_f_n", "achieved_m_x_nm", "achieved_m_y_nm", "achieved_m_z_nm", "saturated",
-            "line_heading_deg", "latency_us"]
+            "line_heading_deg", "line_cross_m", "latency_us"]
     for n in output_names:
         cols += [f"act_{n}", f"u_{n}", f"sat_{n}"]
     return cols
@@ -116,6 +116,7 @@ class FlightLog:
             "q_aug": group("aug_q0", "aug_q1", "aug_q2", "aug_q3"),
             "f_c": col("f_c_n"),
             "line_heading_deg": col("line_heading_deg"),
+            "line_cross_m": col("line_cross_m"),
             "latency_us": col("latency_us"),
             "u": group(*[f"u_{n}" for n in self.output_names]),
             "saturated": col("saturated", int).astype(bool),

@@ -150,13 +150,15 @@ def fly_mission(link, mission: Mission, airframe: Airframe, log: FlightLog, *, s
             sent_ns = link.send_actuators(u)
             lat_us = (sent_ns - ev.arrival_ns) / 1000.0
             line = getattr(seg, "line", None)
+            cross = math.nan
             if line is not None:
                 last_heading = math.degrees(line.heading_rad)
+                cross = line.project(st.p_i)[2]  # from the line itself, whatever p_ref is (capture.py)
             t_rel = st.time_s - t_first
             row = [round(t_rel, 6), dt, k, seg.phase or seg.kind, int(seg.maneuver),
                    *st.p_i, *st.v_b, *st.q, *st.omega_b, *ref.p_i, *ref.q, *ref.v_r, *ref.omega_r,
                    int(ref.position_control), *out.q_ref_aug, *out.theta, *out.e_b, out.f_c, *out.m_c,
-                   a.achieved_force, *a.achieved_moment, int(a.saturated), last_heading, round(lat_us, 1)]
+                   a.achieved_force, *a.achieved_moment, int(a.saturated), last_heading, cross, round(lat_us, 1)]
             for phys, norm, sat in zip(a.signals, u, a.saturated_flags):
                 row += [phys, norm, int(sat)]
             log.append(row)
