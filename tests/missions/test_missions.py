@@ -89,6 +89,16 @@ def test_turnaround_switches_on_vehicle_state():
     assert abs(roll) == pytest.approx(math.pi) and abs(fr.wrap_pi(yaw - math.pi)) < 1e-9
     r = seg.reference(0.5, State(q=fr.q_from_euler(math.pi, math.radians(9), math.pi)))
     assert seg.phase == "roll_out" and fr.euler_from_q(r.q)[0] == pytest.approx(0.0, abs=1e-9)
+    # still slow: the roll-out reference holds; flying again (|v| >= 0.75 x exit speed): an ordinary line
+    # onto the reversed heading...
+    r = seg.reference(0.6, State(q=fr.q_from_euler(0.3, 0.0, math.pi), v_b=(4.0, 0.0, 0.0)))
+    assert seg.phase == "roll_out"
+    r = seg.reference(0.7, State(q=fr.q_from_euler(0.3, 0.0, math.radians(175)), v_b=(7.0, 0.0, 0.0)))
+    assert seg.phase == "level" and fr.euler_from_q(r.q)[0] == pytest.approx(0.0, abs=1e-9)
+    assert abs(fr.wrap_pi(fr.euler_from_q(r.q)[2] - math.pi)) < 1e-9
+    # ...and if the gusts have left the nose 50° short of it, a banked turn onto it (right: heading increases)
+    r = seg.reference(0.8, State(q=fr.q_from_euler(0.0, 0.0, math.radians(130)), v_b=(8.0, 0.0, 0.0)))
+    assert seg.phase == "level_capture" and fr.euler_from_q(r.q)[0] > math.radians(30)
 
 
 def test_roll_lag_by_cross_correlation():

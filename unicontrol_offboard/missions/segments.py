@@ -187,13 +187,13 @@ class Segment:
             if turn is not None:
                 # horizontal position is not referenced while turning onto the line (only its altitude); the
                 # log's line columns keep the cross-track error measurable (metrics.py)
-                self.phase = "capture"
+                self.phase = "capture" if self.kind != "turnaround" else "level_capture"
                 bank, psi, rate = turn
                 q = q_from_euler(bank, self.pitch, psi)
                 v_r = to_body(q, (self.speed * math.cos(psi), self.speed * math.sin(psi), 0.0))
                 return Reference(p_i=(st.p_i[0], st.p_i[1], self.line.origin[2]), q=q, v_r=v_r,
                                  omega_r=to_body(q, (0.0, 0.0, rate)), position_control=self.position_control)
-            self.phase = self.kind
+            self.phase = self.kind if self.kind != "turnaround" else "level"
         phi = math.remainder(self.roll_rate * t, 2 * math.pi)
         q = q_from_euler(phi, self.pitch, self.line.heading_rad)
         h = self.line.heading_rad
@@ -224,6 +224,12 @@ class Segment:
         self.q_hover = q_from_euler(0.0, math.pi / 2, self.heading0)
         self.q_inverted = q_from_euler(math.pi, self.pitch, self.new_heading)
         self.q_level = q_from_euler(0.0, self.pitch, self.new_heading)
+        # once flying again after the roll-out (airspeed back to level_speed), the exit is an ordinary line
+        # onto the reversed heading — with the coordinated-turn capture if gusts have left it far off
+        self.level_speed = float(self.params.get("level_speed_m_s", 0.75 * self.speed))
+        self.roll_rate = 0.0
+        bank = self.params.get("turn_bank_deg", 45.0)
+        self.capture = TurnCapture(bank_max_rad=math.radians(bank)) if bank > 0.0 else None
         self.phase = "pitch_up"
 
     def _ref_turnaround(self, t: float, st: State) -> Reference:
@@ -234,6 +240,12 @@ class Segment:
         if self.phase == "inverted":
             if rotation_angle(qmul(qconj(st.q), self.q_inverted)) < self.inverted_tol:
                 self.phase = "roll_out"
+        if self.phase == "roll_out":
+            v = st.v_b
+            if v[0] * v[0] + v[1] * v[1] + v[2] * v[2] >= self.level_speed * self.level_speed:
+                self.phase = "level"
+        if self.phase in ("level", "level_capture"):
+            return self._ref_line(t, st)
         if self.phase == "pitch_up":
             return Reference(p_i=self.hold, q=self.q_hover, position_control=self.position_control)
         q = self.q_inverted if self.phase == "inverted" else self.q_level
@@ -258,5 +270,6 @@ SEGMENT_OPTIONAL = {
     "line": ("pitch_deg", "heading_deg", "origin", "distance_m", "duration_s", "roll_rate_deg_s",
              "turn_bank_deg"),
     "rolling_harrier": ("pitch_deg", "heading_deg", "origin", "duration_s"),
-    "turnaround": ("exit_pitch_deg", "switch_pitch_deg", "inverted_tolerance_deg"),
+    "turnaround": ("exit_pitch_deg", "switch_pitch_deg", "inverted_tolerance_deg", "level_speed_m_s",
+                   "turn_bank_deg"),
 }
