@@ -67,6 +67,7 @@ def test_sweep_json_holds_each_flights_own_report_values(tmp_path):
     (["quad_hover", "--seeds", "two"], "--seeds"),
     (["quad_hover", "--seeds", "2", "--jobs", "0"], "--jobs"),
     (["quad_hover", "--seeds", "2", "--plant-set", "thrust_scale"], "NAME=VALUE"),
+    (["quad_hover", "--seeds", "2", "--wind", "gale:9"], "--wind"),
 ])
 def test_bad_option_exit_2(tmp_path, args, needle):
     proc = run_sweep(*args, "--log-dir", tmp_path / "logs")

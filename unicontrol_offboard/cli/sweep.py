@@ -240,6 +240,12 @@ def run(args: argparse.Namespace) -> int:
     if args.flight_timeout <= 0:
         raise UsageError("--flight-timeout must be positive")
     _parse_sets(args.plant_set)  # NAME=VALUE form; the plant judges names and values (a refusal exits 2)
+    if args.wind is not None:
+        from ..missions.wind_spec import WindSpecError, check_wind_spec
+        try:
+            check_wind_spec(args.wind)
+        except WindSpecError as exc:
+            raise UsageError(f"--wind {args.wind!r}: {exc}") from None
     missions = []
     for m in args.missions:
         try:
