@@ -125,6 +125,10 @@ class Gains:
     mu: float = 1.0
     height_integral_limit_m_s: float = 2.0  # |∫Δh dt| bound (anti-windup clamp)
     theta_max_deg: float = 45.0
+    # extension beyond the paper (default off): integral of the position error in Eq. (6), see
+    # control/position.py. K_pi = 0 is the paper's PD law.
+    K_pi: float = 0.0
+    position_integral_limit_m_s: float = 5.0  # per-axis |∫Δp dt| bound (anti-windup clamp)
 
     def with_values(self, **kw: Any) -> "Gains":
         """A copy with some gains changed; K_ap/K_ad accept a scalar, 3-vector or 3×3."""
@@ -474,6 +478,8 @@ def _parse(data: dict, path: Path) -> Airframe:
         mu=gt.param("mu", "-", lo=0.0, hi=1.0),
         height_integral_limit_m_s=gt.param("height_integral_limit", "m s", lo=0.0, hi=1e3),
         theta_max_deg=gt.param("theta_max", "deg", lo=0.0, hi=90.0),
+        K_pi=gt.param("K_pi", "rad/(m s)", lo=0.0, hi=10.0, default=0.0),
+        position_integral_limit_m_s=gt.param("position_integral_limit", "m s", lo=0.0, hi=1e3, default=5.0),
     )
     gt.done()
 

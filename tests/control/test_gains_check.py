@@ -65,3 +65,11 @@ def test_cli_json_and_exit_codes():
         r = run_cli("check-gains", *bad)
         assert r.returncode == 2, bad
         assert "Traceback" not in r.stderr and "error" in r.stderr
+
+
+def test_cli_names_the_position_integral_as_outside_the_analysis():
+    r = run_cli("check-gains", "quadrotor", "--set", "K_pp=0.12", "--set", "K_pi=0.03")
+    assert r.returncode == 0, r.stderr
+    assert "K_pi = 0.03" in r.stdout and "outside Sect. 3.4" in r.stdout and "4 s" in r.stdout
+    assert "K_pi" not in run_cli("check-gains", "quadrotor").stdout  # the paper's law: no note
+    assert json.loads(run_cli("check-gains", "quadrotor", "--set", "K_pi=0.03", "--json").stdout)["K_pi"] == 0.03

@@ -8,7 +8,7 @@ import json
 from ..airframe import AirframeError, load_airframe
 from ..control.gains_check import check_conditions, closed_loop_eigenvalues
 
-GAIN_NAMES = ("K_pp", "K_pd", "K_v", "K_hp", "K_hi", "K_ap", "K_ad", "mu")
+GAIN_NAMES = ("K_pp", "K_pd", "K_v", "K_hp", "K_hi", "K_ap", "K_ad", "mu", "K_pi")
 
 
 def add_parser(sub) -> None:
@@ -62,6 +62,7 @@ def run(args: argparse.Namespace) -> int:
             "f_c_max_n": af.fc_max_n,
             "mass_kg": af.mass_kg,
             "passed": ok,
+            "K_pi": gains.K_pi,  # the optional position integral: outside Sect. 3.4's analysis
             "conditions": [{"name": c.name, "expression": c.expression, "value": c.value, "limit": c.limit,
                             "holds": c.holds} for c in conds],
             "eigenvalues": {
@@ -77,6 +78,10 @@ def run(args: argparse.Namespace) -> int:
         for label, eig in (("Eq 42 (level flight)", eig42), ("Eq 51 (hover)", eig51)):
             print(f"  closed-loop eigenvalues {label} at f_c,max:")
             print("    " + ", ".join(_fmt(z) for z in eig))
+        if gains.K_pi:
+            print(f"  note: K_pi = {gains.K_pi:g} rad/(m s), the optional position integral, is outside Sect. 3.4's "
+                  "analysis (it covers the PD law); integral time K_pp/K_pi = "
+                  + (f"{gains.K_pp / gains.K_pi:.3g} s" if gains.K_pp else "inf"))
         if not ok:
             print("failed: " + ", ".join(c.name for c in conds if not c.holds))
     return 0 if ok else 1

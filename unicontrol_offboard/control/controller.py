@@ -14,7 +14,7 @@ from ..frames import Vec3, dcm_bi
 from .aero import make_aero_model
 from .attitude import attitude_error, control_moment, control_moment_diagonal
 from .force import ForceController
-from .position import augment_reference, theta_triad
+from .position import PositionIntegral, augment_reference, theta_triad
 from .types import ControlOutput, NonFiniteInputError, Reference, State, require_finite
 
 
@@ -26,6 +26,7 @@ class UnifiedController:
         self.mass_kg = airframe.mass_kg
         self.inertia = airframe.inertia_kg_m2
         self.force = ForceController(airframe.mass_kg, airframe.fc_max_n, make_aero_model(airframe.aero))
+        self.position_integral = PositionIntegral()
         self._diag = None
         self.gains = self._gains  # runs the setter: precomputes the diagonal fast path
 
@@ -45,11 +46,13 @@ class UnifiedController:
             self._diag = None
 
     def set_gains(self, **values) -> None:
-        """Change gains between steps: K_pp, K_pd, K_ap, K_ad (scalar, 3-vector or 3×3), K_v, K_hp, K_hi, mu."""
+        """Change gains between steps: K_pp, K_pd, K_ap, K_ad (scalar, 3-vector or 3×3), K_v, K_hp, K_hi, mu,
+        K_pi (the optional position integral, control/position.py)."""
         self.gains = self.gains.with_values(**values)
 
     def reset(self) -> None:
         self.force.reset()
+        self.position_integral.reset()
 
     def update(self, state: State, ref: Reference, dt: float) -> ControlOutput:
         """One control step. Raises :class:`NonFiniteInputError` for NaN/inf inputs or a bad dt."""
@@ -72,9 +75,15 @@ class UnifiedController:
         f_hat = self.force_axis_b
 
         c_bi, c_ri = dcm_bi(q), dcm_bi(q_ref)
-        if ref.position_control and (g.K_pp or g.K_pd):
-            theta = theta_triad(f_hat, c_bi, c_ri, state.v_b, state.p_i, ref.p_i, ref.v_r, g.K_pp, g.K_pd,
-                                self._theta_max_rad)
+        if ref.position_control and (g.K_pp or g.K_pd or g.K_pi):
+            lim = self._theta_max_rad
+            if g.K_pi:
+                theta = theta_triad(f_hat, c_bi, c_ri, state.v_b, state.p_i, ref.p_i, ref.v_r, g.K_pp, g.K_pd,
+                                    lim, self.position_integral.term(g.K_pi))
+                if max(abs(theta[0]), abs(theta[1]), abs(theta[2])) < lim:  # conditional integration
+                    self.position_integral.update(ref.p_i, state.p_i, dt, g.position_integral_limit_m_s)
+            else:
+                theta = theta_triad(f_hat, c_bi, c_ri, state.v_b, state.p_i, ref.p_i, ref.v_r, g.K_pp, g.K_pd, lim)
             q_aug = augment_reference(q_ref, theta)
         else:
             theta, q_aug = (0.0, 0.0, 0.0), q_ref

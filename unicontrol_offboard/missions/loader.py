@@ -17,7 +17,7 @@ from .segments import SEGMENT_KINDS, SEGMENT_OPTIONAL, Segment
 from .wind_spec import WindSpecError, check_wind_spec
 
 MISSIONS_DIR = Path(__file__).resolve().parent.parent.parent / "missions"
-GAIN_KEYS = ("K_pp", "K_pd", "K_ap", "K_ad", "K_v", "K_hp", "K_hi", "mu")
+GAIN_KEYS = ("K_pp", "K_pd", "K_ap", "K_ad", "K_v", "K_hp", "K_hi", "mu", "K_pi", "position_integral_limit_m_s")
 COMPARATORS = ("max", "min")
 
 
