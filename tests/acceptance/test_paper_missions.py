@@ -42,17 +42,17 @@ KNOWN_GAPS = {
 BORDERLINE = {("fw_aggressive_turnaround", "calm", "forward_travel_m"),
               ("fw_rolling_harrier", "turbulence", "max_cross_track_error_m")}
 # The turnaround in moderate turbulence: the roll-out starts at ~2 m/s airspeed, where only the slipstream
-# gives authority, and the gusts turn the nose off the reversed heading (seed 1: 137° instead of 180° when
+# gives authority, and the gusts turn the nose off the reversed heading (seed 1: by ~40° when
 # the aircraft is flying again). The level phase then banks back onto the reversed line (missions/capture.py;
 # before it, the quaternion law asked the rudder for the yaw, which it cannot make at speed, and the aircraft
-# flew off at 15-17 m/s with a 90° heading error). Seed 1 ends at 176° heading change and 1.75 m altitude
-# change, but still banked 41° at the end of the 2 s window (no turnaround time) and 4.6 m to the side.
-# [8 seeds: heading 7/8, altitude 8/8, time 3/8, lateral 4/8, forward 0/8.] Rolling out about the nose
+# flew off at 15-17 m/s with a 90° heading error). Seed 1 ends at 174.8° heading change and 1.77 m altitude
+# change, but only settles on the heading at 1.89 s (> 1.5 s) after a banked turn 3.4 m to the side.
+# [8 seeds: heading 8/8, altitude 7/8, time 3/8, lateral 4/8, forward 0/8.] Rolling out about the nose
 # instead of onto the reversed heading, or switching to the roll-out nearer inverted level (15-20°), was
 # tried and is worse (calm too).
-for _metric, _why in (("turnaround_time_s", "still banked at the end of the window"),
+for _metric, _why in (("turnaround_time_s", "on the heading only after the banked recovery (1.89 s)"),
                       ("forward_travel_m", "as in calm air, and gusts"),
-                      ("lateral_travel_m", "the gust-turned roll-out is recovered by a banked turn, ~4.6 m wide")):
+                      ("lateral_travel_m", "the gust-turned roll-out is recovered by a banked turn, ~3.4 m wide")):
     KNOWN_GAPS[("fw_aggressive_turnaround", "turbulence", _metric)] = (
         f"turnaround in turbulence: {_why} (see the comment above KNOWN_GAPS)")
 
