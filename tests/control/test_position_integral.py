@@ -14,7 +14,7 @@ from unicontrol_offboard.control.position import theta_triad
 
 from .rigid_body import RigidBody
 
-G = 9.80665
+G = fr.GRAVITY_M_S2
 
 
 class PushedBody(RigidBody):

@@ -21,11 +21,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-G = 9.80665
-
-
-def _wrap(a: float) -> float:
-    return math.remainder(a, 2.0 * math.pi)
+from ..frames import GRAVITY_M_S2 as G
+from ..frames import wrap_pi as _wrap
 
 
 @dataclass

@@ -177,6 +177,7 @@ class Segment:
         bank = self.params.get("turn_bank_deg", 45.0)
         self.capture = (TurnCapture(bank_max_rad=math.radians(bank))
                         if self.ctx.hover_pitch_rad > 0.0 and self.roll_rate == 0.0 and bank > 0.0 else None)
+        self.line_phases = (self.kind, "capture")  # the logged phase: tracking the line / turning onto it
 
     def _ref_line(self, t: float, st: State) -> Reference:
         p_ref, _, cross = self.line.project(st.p_i)
@@ -187,13 +188,13 @@ class Segment:
             if turn is not None:
                 # horizontal position is not referenced while turning onto the line (only its altitude); the
                 # log's line columns keep the cross-track error measurable (metrics.py)
-                self.phase = "capture" if self.kind != "turnaround" else "level_capture"
+                self.phase = self.line_phases[1]
                 bank, psi, rate = turn
                 q = q_from_euler(bank, self.pitch, psi)
                 v_r = to_body(q, (self.speed * math.cos(psi), self.speed * math.sin(psi), 0.0))
                 return Reference(p_i=(st.p_i[0], st.p_i[1], self.line.origin[2]), q=q, v_r=v_r,
                                  omega_r=to_body(q, (0.0, 0.0, rate)), position_control=self.position_control)
-            self.phase = self.kind if self.kind != "turnaround" else "level"
+            self.phase = self.line_phases[0]
         phi = math.remainder(self.roll_rate * t, 2 * math.pi)
         q = q_from_euler(phi, self.pitch, self.line.heading_rad)
         h = self.line.heading_rad
@@ -230,6 +231,7 @@ class Segment:
         self.roll_rate = 0.0
         bank = self.params.get("turn_bank_deg", 45.0)
         self.capture = TurnCapture(bank_max_rad=math.radians(bank)) if bank > 0.0 else None
+        self.line_phases = ("level", "level_capture")
         self.phase = "pitch_up"
 
     def _ref_turnaround(self, t: float, st: State) -> Reference:
