@@ -329,3 +329,31 @@ def test_highres_imu_stream_is_requested_and_checked(connected):
     assert vehicle.intervals[mavlink.MAVLINK_MSG_ID_HIGHRES_IMU] == pytest.approx(0.01)
     assert session.wait_state(1.0).source == "ODOMETRY"  # HIGHRES_IMU (field "id" = 0) is not a HEARTBEAT
     assert session.vehicle.mode == "POSCTL"
+
+
+def test_held_setpoint_answers_each_new_vehicle_time_once():
+    """Inside the session's waits a held setpoint answers every new state — but a state repeated at the same
+    vehicle time (a lockstep simulator streaming its frozen first step) is not a new step: answering it
+    would step the simulation twice (and make a flight depend on the machine's speed)."""
+    with vehicle_pair(default_rates={ODOMETRY: 100.0}) as (s, v):
+        s.connect(timeout_s=5.0)
+        v.now_us = lambda: 123_456  # the vehicle clock stands still; the stream goes on
+        s.stream_setpoints([0.1] * 4, duration_s=0.1, rate_hz=0.5)  # answers the first 123 456 µs state
+        assert until(lambda: len(v.received_of("SET_ACTUATOR_CONTROL_TARGET")) >= 2)
+        time.sleep(0.05)
+        n0, states0 = len(v.received_of("SET_ACTUATOR_CONTROL_TARGET")), s.stats.states
+        s.stream_setpoints([0.1] * 4, duration_s=0.4, rate_hz=0.5)  # wall-clock keep-alive: never, here
+        time.sleep(0.05)
+        frozen = len(v.received_of("SET_ACTUATOR_CONTROL_TARGET")) - n0
+        assert s.stats.states - states0 >= 20  # ~40 repeated states arrived...
+        assert frozen == 1  # ...and only stream_setpoints' own first send went out: none answered them
+        t = [200_000]
+
+        def ticking():
+            t[0] += 10_000
+            return t[0]
+
+        v.now_us = ticking  # the clock moves again: every new state is answered
+        s.stream_setpoints([0.1] * 4, duration_s=0.3, rate_hz=0.5)
+        assert len(v.received_of("SET_ACTUATOR_CONTROL_TARGET")) - n0 - frozen >= 15
+        s.hold_setpoint(None)

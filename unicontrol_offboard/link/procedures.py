@@ -203,11 +203,14 @@ class Procedures:
                       f"mode {px4.mode_name(main, sub)}")
 
     def start_offboard(self, controls: Sequence[float], *, prestream_s: float = 0.5, prestream_count: int = 10,
-                       rate_hz: float = 20.0, **mode_options) -> None:
+                       rate_hz: float = 20.0, wall_clock: bool = True, **mode_options) -> None:
         """Stream ``controls`` first — at least ``prestream_count`` setpoints over ``prestream_s`` of wall or
         vehicle time, whichever passes first (PX4 only enters OFFBOARD with a live setpoint stream; in lockstep
         simulation the vehicle clock runs ahead) — then switch to OFFBOARD (main mode 6) and confirm it from
-        the HEARTBEAT. The setpoint stays held: call ``hold_setpoint(None)`` once the loop sends its own."""
+        the HEARTBEAT. The setpoint stays held: call ``hold_setpoint(None)`` once the loop sends its own.
+
+        ``wall_clock=False`` (a lockstep simulation): vehicle time only, so that how long the prestream lasts
+        — and with it the state the flight starts from — does not depend on how busy the machine is."""
         self._require_vehicle()
         self.hold_setpoint(controls, rate_hz)
         n0, wall0 = self.stats.actuator_msgs, time.monotonic()
@@ -217,7 +220,7 @@ class Procedures:
         def streamed() -> bool:
             if self.stats.actuator_msgs - n0 < prestream_count:
                 return False
-            if time.monotonic() - wall0 >= prestream_s:
+            if wall_clock and time.monotonic() - wall0 >= prestream_s:
                 return True
             return veh0 is not None and self.latest.time_us - veh0 >= prestream_s * 1e6
 

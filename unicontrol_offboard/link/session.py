@@ -92,6 +92,7 @@ class Session(Procedures, ActuatorOutput):
         self._acks: dict[int, object] = {}
         self._monitor: dict[int, list] | None = None
         self._hold: tuple | None = None
+        self._waited_state_us = -1  # vehicle time of the last state answered inside a wait (_wait_for)
         self._hold_period_s = 0.05
         self._last_actuator_s = 0.0
         self._next_heartbeat_s = 0.0  # send the first one at once: a listening peer learns our address
@@ -240,10 +241,15 @@ class Session(Procedures, ActuatorOutput):
             if predicate():
                 return True
             if self._pending is not None:
-                self._pending = None
-                self._answer_due = True
-                if self._hold is not None:
-                    self._send_controls(self._hold, None)
+                ev, self._pending = self._pending, None
+                # a state repeated at the same vehicle time (a lockstep simulator streaming its frozen first
+                # step, say) is not a new step: answering it would step the simulation twice for one state
+                last = self._waited_state_us
+                if ev.time_us > last or ev.time_us < last - 1_000_000:  # (a clock that jumps back: a reboot)
+                    self._waited_state_us = ev.time_us
+                    self._answer_due = True
+                    if self._hold is not None:
+                        self._send_controls(self._hold, None)
             remaining = deadline - time.monotonic()
             if remaining <= 0.0:
                 return predicate()

@@ -107,9 +107,15 @@ def execute(setup: FlightSetup) -> int:
         link.request_streams(rate_hz=setup.rate_hz)
         if setup.connect is not None and not _confirm(link, setup):
             raise NotConfirmed  # never armed; the report (completed/passed false) is still written below
-        link.hold_setpoint(safe)
+        # In the embedded lockstep SIL every setpoint is a simulation step: the held setpoint then answers each
+        # new state only (plus a 0.4 s keep-alive, inside the plant's 0.5 s lockstep wait) and the prestream
+        # counts vehicle time, so one seed reproduces a flight to the bit however busy the machine is
+        # (tests/runner/test_reproducible.py). Against a real vehicle: 20 Hz, wall or vehicle time.
+        lockstep = setup.connect is None and not setup.realtime
+        hold_hz = 2.5 if lockstep else 20.0
+        link.hold_setpoint(safe, rate_hz=hold_hz)
         link.arm()
-        link.start_offboard(safe)
+        link.start_offboard(safe, rate_hz=hold_hz, wall_clock=not lockstep)
         link.hold_setpoint(None)
         status.event(f"armed, OFFBOARD: flying {m.name} ({len(m.segments)} segments)")
         try:
