@@ -10,8 +10,6 @@ import json
 
 import pytest
 
-from plant.wind import WindSpecError as PlantWindSpecError
-from plant.wind import parse_wind
 from unicontrol_offboard.missions.wind_spec import WindSpecError, check_wind_spec
 
 from .helpers import run_fly, write_mission
@@ -73,19 +71,15 @@ BAD_WIND = ["gale", "steady", "steady:1:2", "steady:1:2:3:4", "steady:a:0:0", "s
 
 
 @pytest.mark.parametrize("spec", GOOD_WIND + BAD_WIND)
-def test_the_wind_check_agrees_with_the_plants_parser(spec):
-    """unicontrol_offboard may not import plant/, so it checks the grammar itself: held to plant.wind here."""
-    try:
-        parse_wind(spec)
-        plant_ok = True
-    except PlantWindSpecError:
-        plant_ok = False
+def test_the_wind_check_is_the_plants_parser(spec):
+    """The offboard check calls plant.wind's parser (one grammar): it accepts exactly the good specs."""
     try:
         check_wind_spec(spec)
-        ours_ok = True
-    except WindSpecError:
-        ours_ok = False
-    assert ours_ok == plant_ok == (spec in GOOD_WIND)
+        ok = True
+    except WindSpecError as exc:
+        ok = False
+        assert str(exc).startswith(("wind term", "unknown wind term")) or "given twice" in str(exc), str(exc)
+    assert ok == (spec in GOOD_WIND)
 
 
 @pytest.mark.parametrize("args, needle", [
