@@ -39,14 +39,17 @@ def test_seed_spec_bad_names_the_option(spec):
 
 def test_sweep_json_holds_each_flights_own_report_values(tmp_path):
     logs, out = tmp_path / "logs", tmp_path / "sweep.json"
-    proc = run_sweep("quad_hover", "--seeds", "1-2", "--log-dir", logs, "--json", out)
+    proc = run_sweep("quad_hover", "--seeds", "1-2", "--log-dir", logs, "--json", out, "--gain", "hover:K_pi=0.02")
     assert "Traceback" not in proc.stderr, proc.stderr
     data = json.loads(out.read_text())
     s = data["missions"]["quad_hover"]
     assert data["seeds"] == s["seeds"] == [1, 2]
+    assert data["gains"] == s["gain_overrides"] == ["hover:K_pi=0.02"]
     reports = {seed: read_report(logs / f"quad_hover-s{seed}") for seed in (1, 2)}
     for seed, rep in reports.items():
         assert rep["sil"]["seed"] == seed  # each flight really flew its own seed
+        assert rep["gains"]["overrides"] == ["hover:K_pi=0.02"]  # ... and the sweep's --gain
+        assert rep["gains"]["segments"]["hover"]["K_pi"] == 0.02
         assert s["flights"][str(seed)]["realtime_factor"] == rep["realtime_factor"]
     assert [r["name"] for r in s["criteria"]] == [c["name"] for c in reports[1]["criteria"]]
     for row in s["criteria"]:
@@ -68,6 +71,8 @@ def test_sweep_json_holds_each_flights_own_report_values(tmp_path):
     (["quad_hover", "--seeds", "2", "--jobs", "0"], "--jobs"),
     (["quad_hover", "--seeds", "2", "--plant-set", "thrust_scale"], "NAME=VALUE"),
     (["quad_hover", "--seeds", "2", "--wind", "gale:9"], "--wind"),
+    (["quad_hover", "--seeds", "2", "--gain", "hover:K_pp=-1"], "--gain"),
+    (["quad_hover", "--seeds", "2", "--gain", "climb:K_pp=1"], "no segment 'climb'"),
 ])
 def test_bad_option_exit_2(tmp_path, args, needle):
     proc = run_sweep(*args, "--log-dir", tmp_path / "logs")

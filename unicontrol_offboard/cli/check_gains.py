@@ -7,6 +7,7 @@ import json
 
 from ..airframe import AirframeError, load_airframe
 from ..control.gains_check import check_conditions, closed_loop_eigenvalues
+from ..missions.loader import GainOverrideError, parse_gain_value
 
 GAIN_NAMES = ("K_pp", "K_pd", "K_v", "K_hp", "K_hi", "K_ap", "K_ad", "mu", "K_pi")
 
@@ -30,18 +31,10 @@ def parse_gain_sets(sets: list[str]) -> dict:
         if "=" not in item:
             raise UsageError(f"--set {item!r}: expected NAME=VALUE")
         name, value = (s.strip() for s in item.split("=", 1))
-        if name not in GAIN_NAMES:
-            raise UsageError(f"--set {name}: unknown gain (known: {', '.join(GAIN_NAMES)})")
         try:
-            nums = [float(v) for v in value.strip("[]() ").split(",")]
-        except ValueError:
-            raise UsageError(f"--set {name}={value}: not a number") from None
-        if len(nums) == 1:
-            out[name] = nums[0]
-        elif len(nums) == 3 and name in ("K_ap", "K_ad"):
-            out[name] = nums
-        else:
-            raise UsageError(f"--set {name}={value}: expected one value" + (" or three" if name in ("K_ap", "K_ad") else ""))
+            out[name] = parse_gain_value(name, value, GAIN_NAMES)
+        except GainOverrideError as exc:
+            raise UsageError(f"--set {exc}") from None
     return out
 
 

@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 from ..airframe import AirframeError, load_airframe
-from ..missions.loader import MissionError, load_mission
+from ..missions.loader import GainOverrideError, MissionError, load_mission, override_gains
 from ..missions.wind_spec import WindSpecError, check_wind_spec
 
 
@@ -36,6 +36,10 @@ def add_parser(sub) -> None:
     p.add_argument("--wind", metavar="SPEC", help="SIL: wind, e.g. none, steady:N:E:D, turb:3, steady:2:0:0+turb:6")
     p.add_argument("--plant-set", dest="plant_set", action="append", default=[], metavar="NAME=VALUE",
                    help="SIL: plant parameter (model mismatch), e.g. thrust_scale=0.9")
+    p.add_argument("--gain", dest="gains", action="append", default=[], metavar="[SEGMENT:]NAME=VALUE",
+                   help="controller gain, named as in the paper (K_pp, K_pd, K_ap, K_ad, K_v, K_hp, K_hi, …; K_ap/K_ad "
+                        "one value or three comma-separated): NAME=VALUE for the whole flight (also replacing "
+                        "the segments' own values), SEGMENT:NAME=VALUE for one segment; recorded in the report")
     p.add_argument("--rate", type=float, metavar="HZ", help="control rate (default: the mission's, 200 Hz)")
     p.add_argument("--timeout", type=float, default=20.0, metavar="S", help="seconds to wait for the vehicle")
     p.set_defaults(func=run)
@@ -53,16 +57,26 @@ def _parse_sets(items: list[str]) -> dict:
     return out
 
 
+def load_with_gains(name: str, gains: list[str]):
+    """The mission named on the command line, with its ``--gain`` overrides applied (UsageError if either is bad)."""
+    from . import UsageError
+
+    try:
+        mission = load_mission(name)
+        airframe = load_airframe(mission.airframe)
+        return override_gains(mission, gains), airframe
+    except (MissionError, AirframeError) as exc:
+        raise UsageError(str(exc)) from None
+    except GainOverrideError as exc:
+        raise UsageError(f"--gain {exc}") from None
+
+
 def run(args: argparse.Namespace) -> int:
     from . import UsageError
     from ..runner.flight import Terminated
     from ..runner.session_flow import FlightSetup, execute
 
-    try:
-        mission = load_mission(args.mission)
-        airframe = load_airframe(mission.airframe)
-    except (MissionError, AirframeError) as exc:
-        raise UsageError(str(exc)) from None
+    mission, airframe = load_with_gains(args.mission, args.gains)
     if args.connect is not None:
         sil_only = [o for o, given in (("--realtime", args.realtime), ("--seed", args.seed is not None),
                                        ("--wind", args.wind is not None), ("--plant-set", bool(args.plant_set)))
@@ -83,7 +97,7 @@ def run(args: argparse.Namespace) -> int:
         log_dir=args.log_dir or Path("runs") / mission.name, report_path=args.report, plot=args.plot,
         realtime=args.realtime, seed=mission.sil.seed if args.seed is None else args.seed,
         wind=args.wind or mission.sil.wind, plant_set=sets, rate_hz=args.rate or mission.control_rate_hz,
-        timeout_s=args.timeout,
+        timeout_s=args.timeout, gain_overrides=list(args.gains),
     )
 
     def on_term(signum, frame):

@@ -23,8 +23,6 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ..airframe import AirframeError, load_airframe
-from ..missions.loader import MissionError, load_mission
 
 
 def add_parser(sub) -> None:
@@ -36,6 +34,9 @@ def add_parser(sub) -> None:
     p.add_argument("--jobs", type=int, default=2, metavar="N", help="flights at a time (default 2, ~1 core each)")
     p.add_argument("--plant-set", dest="plant_set", action="append", default=[], metavar="NAME=VALUE",
                    help="plant parameter for every flight (model mismatch), e.g. thrust_scale=0.9")
+    p.add_argument("--gain", dest="gains", action="append", default=[], metavar="[SEGMENT:]NAME=VALUE",
+                   help="controller gain for every flight, as `fly --gain` (NAME=VALUE everywhere, "
+                        "SEGMENT:NAME=VALUE for one segment)")
     p.add_argument("--json", type=Path, metavar="PATH", help="also write the results as JSON")
     p.add_argument("--log-dir", type=Path, metavar="DIR", help="keep each flight's logs in DIR/MISSION-sN "
                    "(default: a temporary directory, removed afterwards)")
@@ -98,6 +99,8 @@ def _fly_cmd(f: Flight, args) -> list[str]:
         cmd += ["--wind", args.wind]
     for s in args.plant_set:
         cmd += ["--plant-set", s]
+    for g in args.gains:
+        cmd += ["--gain", g]
     return cmd
 
 
@@ -213,7 +216,8 @@ def _fmt(v) -> str:
 
 def print_table(name: str, s: dict) -> None:
     n = len(s["seeds"])
-    print(f"{name} ({s['airframe']}), {n} seed{'s' if n != 1 else ''}, wind {s['wind']}")
+    print(f"{name} ({s['airframe']}), {n} seed{'s' if n != 1 else ''}, wind {s['wind']}"
+          + (f", gains {' '.join(s['gain_overrides'])}" if s.get("gain_overrides") else ""))
     w = max([len(r["name"]) for r in s["criteria"]] + [9])
     print(f"  {'criterion':<{w}}  {'limit':>11}  {'pass':>5}  {'min':>9}  {'median':>9}  {'max':>9}  worst")
     for r in s["criteria"]:
@@ -232,7 +236,7 @@ def print_table(name: str, s: dict) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from . import UsageError
-    from .fly import _parse_sets
+    from .fly import _parse_sets, load_with_gains
 
     seeds = parse_seeds(args.seeds)
     if args.jobs < 1:
@@ -248,11 +252,7 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"--wind {args.wind!r}: {exc}") from None
     missions = []
     for m in args.missions:
-        try:
-            mission = load_mission(m)
-            load_airframe(mission.airframe)
-        except (MissionError, AirframeError) as exc:
-            raise UsageError(str(exc)) from None
+        mission, _ = load_with_gains(m, args.gains)  # bad mission, airframe or --gain: refused before any flight
         if any(mission.name == other.name for _, other in missions):
             raise UsageError(f"mission {mission.name} is given twice")
         missions.append((m, mission))
@@ -263,10 +263,12 @@ def run(args: argparse.Namespace) -> int:
         if refused is not None:
             why = refused.note.removeprefix("unicontrol: error: ")
             raise UsageError(f"{refused.name} seed {refused.seed}: the flight refused its input: {why}")
-    out = {"seeds": seeds, "wind": args.wind, "plant_set": list(args.plant_set), "missions": {}}
+    out = {"seeds": seeds, "wind": args.wind, "plant_set": list(args.plant_set), "gains": list(args.gains),
+           "missions": {}}
     for m, mission in missions:
         s = summarise(mission, [f for f in flights if f.name == mission.name])
         s["wind"] = args.wind or mission.sil.wind
+        s["gain_overrides"] = list(args.gains)
         out["missions"][mission.name] = s
         print_table(mission.name, s)
     out["passed"] = all(f.passed for f in flights)

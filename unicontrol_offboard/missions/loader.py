@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 import tomllib
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..airframe import AirframeError, load_airframe
@@ -85,8 +85,66 @@ def _gains(d, path, key) -> dict:
         ok = _num(v) or (k in ("K_ap", "K_ad") and isinstance(v, list) and len(v) == 3 and all(map(_num, v)))
         if not ok:
             raise MissionError(path, f"{key}.{k}", "expected a number" + (" or 3 numbers" if k in ("K_ap", "K_ad") else ""))
+        if not all(math.isfinite(x) and x >= 0.0 for x in (v if isinstance(v, list) else [v])):
+            raise MissionError(path, f"{key}.{k}", "must be finite and not negative (a negative gain inverts the feedback)")
         out[k] = v
     return out
+
+
+class GainOverrideError(ValueError):
+    """A command-line gain override that names no gain, no segment, or has a bad value (message names it)."""
+
+
+def parse_gain_value(name: str, text: str, known=GAIN_KEYS):
+    """``NAME``, ``VALUE`` text → a gain value: a number, or for K_ap / K_ad one number or three comma-separated
+    numbers (a diagonal). Finite and not negative. Raises :class:`GainOverrideError`."""
+    if name not in known:
+        raise GainOverrideError(f"{name}: unknown gain (known: {', '.join(known)})")
+    try:
+        nums = [float(v) for v in text.strip().strip("[]() ").split(",")]
+    except ValueError:
+        raise GainOverrideError(f"{name}={text}: not a number") from None
+    if not all(math.isfinite(x) and x >= 0.0 for x in nums):
+        raise GainOverrideError(f"{name}={text}: must be finite and not negative")
+    if len(nums) == 1:
+        return nums[0]
+    if len(nums) == 3 and name in ("K_ap", "K_ad"):
+        return nums
+    raise GainOverrideError(f"{name}={text}: expected one value" + (" or three" if name in ("K_ap", "K_ad") else ""))
+
+
+def override_gains(mission: "Mission", items: list[str]) -> "Mission":
+    """The mission with command-line gain overrides applied (``fly`` / ``sweep --gain``), each item
+    ``NAME=VALUE`` or ``SEGMENT:NAME=VALUE``:
+
+    * ``NAME=VALUE`` sets the gain for the whole flight: the mission's ``[gains]`` and every segment that
+      overrides that gain itself (so ``--gain K_pp=0.3`` is what flies everywhere);
+    * ``SEGMENT:NAME=VALUE`` sets it for the segments of that name only (after the mission-wide items).
+
+    Returns a new Mission (the loaded one is not changed); raises :class:`GainOverrideError`."""
+    whole: dict = {}
+    per_segment: list[tuple[str, str, object]] = []
+    names = [s.name for s in mission.segments]
+    for item in items:
+        lhs, eq, text = item.partition("=")
+        if not eq:
+            raise GainOverrideError(f"{item!r}: expected NAME=VALUE or SEGMENT:NAME=VALUE")
+        seg, colon, name = lhs.strip().rpartition(":")
+        name, seg = name.strip(), seg.strip()
+        value = parse_gain_value(name, text)
+        if colon:
+            if seg not in names:
+                raise GainOverrideError(f"{item!r}: mission {mission.name} has no segment {seg!r} "
+                                        f"(segments: {', '.join(names)})")
+            per_segment.append((seg, name, value))
+        else:
+            whole[name] = value
+    segments = []
+    for s in mission.segments:
+        g = {k: v for k, v in s.gains.items() if k not in whole}
+        g.update({name: value for seg, name, value in per_segment if seg == s.name})
+        segments.append(replace(s, gains=g) if g != s.gains else s)
+    return replace(mission, gains={**mission.gains, **whole}, segments=segments)
 
 
 def load_mission(name_or_path: str | Path) -> Mission:

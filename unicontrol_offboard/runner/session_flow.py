@@ -35,6 +35,7 @@ class FlightSetup:
     rate_hz: float = 200.0
     timeout_s: float = 20.0
     quiet: bool = False
+    gain_overrides: list = field(default_factory=list)  # the --gain items, already applied to ``mission``
 
 
 def _confirm(link, setup: FlightSetup) -> bool:
@@ -118,6 +119,10 @@ def execute(setup: FlightSetup) -> int:
     result = FlightResult(False, None, 0.0, 0.0, 0)
     extra: dict = {"link": setup.connect or "embedded SIL (software Pixhawk + JSBSim, lockstep)" if not setup.realtime
                    else setup.connect or "embedded SIL (real time)"}
+    # the gains flown, as the mission (after any --gain) sets them over the airframe's own (Table 3) values
+    extra["gains"] = {"airframe": m.airframe, "mission": m.gains,
+                      "segments": {s.name: s.gains for s in m.segments if s.gains},
+                      "overrides": list(setup.gain_overrides)}
     exit_code = 1
     try:
         url = setup.connect or "udpin:127.0.0.1:0"
