@@ -35,17 +35,14 @@ KNOWN_GAPS = {
         "('the pitch estimate climbs up to 90 deg at t = 0.3 s', Sect. 5.3.4; elevator and thrust saturated from "
         "the first step), and at 8 m/s over the ground the aircraft has covered 2.7 m by then. Into a steady "
         "headwind it travels less (seed 1: 2.69 m in 2 m/s, 2.40 m in 3 m/s; the paper's day had 10-12 kn average wind, Sect. 5.2.2)",
-    ("fw_rolling_harrier", "turbulence", "max_cross_track_error_m"):
-        "1.33 m > 1 m in turbulence: a side drift while rolling that the gusts add to [5/8 seeds pass this "
-        "one; all five criteria on 5/8]",
 }
 # The rolling harrier's side drift (calm seed 1): a least-squares fit of the lateral acceleration to the roll
 # angle φ gives 9.3 m/s² at 2φ (the wing's normal force with the nose held 15° up tilts sideways as it rolls)
-# and 3.7 m/s² at φ; starting such a force at φ = 0 leaves a mean sideways velocity that the position loop
-# takes ~1 s to stop, and the line is only 20 m (2.2 s) long. Tried, 8 seeds each, not kept: ramping the roll
-# rate up at 1500-6000°/s² (cross-track 0.91-0.94 m calm, worse), and an inertial-frame integral of the
-# attitude error (K_ai 50-150: calm cross-track 0.85 -> 0.68-0.76 m, turbulence 6/8-7/8 on cross-track, but
-# seed 1 still 1.02-1.20 m and the yaw error of seed 4 past 20°; an extension not worth its keep for that).
+# and 3.7 m/s² at φ; starting such a force at φ = 0 leaves a mean sideways velocity, and the PD law settles
+# ~0.8 m off the line (1.3 m in turbulence, seed 1). The mission's position integral takes it away
+# (missions/fw_rolling_harrier.toml; turbulence 5/8 -> 8/8 seeds). Tried, 8 seeds each, not kept: ramping
+# the roll rate up at 1500-6000°/s² (worse), an inertial-frame integral of the attitude error (K_ai 50-150:
+# seed 1 still 1.02-1.20 m), stiffer position gains (K_pp 0.3: pitch/yaw error past 20° on seeds 4 and 6).
 BORDERLINE: set = set()  # none at present: every gap above is consistently failing over seeds 1-8
 # The turnaround in moderate turbulence: the roll-out starts at ~2 m/s airspeed, where only the slipstream
 # gives authority, and the gusts turn the nose off the reversed heading (seed 1: by ~40° when
