@@ -45,23 +45,19 @@ KNOWN_GAPS = {
 # seed 1 still 1.02-1.20 m), stiffer position gains (K_pp 0.3: pitch/yaw error past 20° on seeds 4 and 6).
 BORDERLINE: set = set()  # none at present: every gap above is consistently failing over seeds 1-8
 # The turnaround in moderate turbulence: the roll-out starts at ~2 m/s airspeed, where only the slipstream
-# gives authority, and the gusts turn the nose off the reversed heading (seed 1: by ~40° when
-# the aircraft is flying again). The level phase then banks back onto the reversed line (missions/capture.py;
-# before it, the quaternion law asked the rudder for the yaw, which it cannot make at speed, and the aircraft
-# flew off at 15-17 m/s with a 90° heading error). Seed 1 ends at 174.8° heading change and 1.77 m altitude
-# change, but only settles on the heading at 1.89 s (> 1.5 s) after a banked turn 3.4 m to the side.
-# [8 seeds: heading 8/8, altitude 7/8, time 3/8, lateral 4/8, forward 0/8.] Rolling out about the nose
-# instead of onto the reversed heading, or switching to the roll-out nearer inverted level (15-20°), was
-# tried and is worse (calm too). Also tried, 8 seeds each, and not kept: a roll-out reference that rolls at
-# 540-1000°/s instead of stepping to level (calm lateral 0.6-2.4 m); waiting for the pitch rate to fall below
-# 120-200°/s before the roll-out, as the paper's elevator is "near zero" then (calm time 1.50-1.55 s);
-# limiting each surface on its own instead of roll and pitch together (calm lateral 0.22 m and turbulence
-# medians better, but seeds 1 and 4 never settle on the heading). None moves the forward travel.
-for _metric, _why in (("turnaround_time_s", "on the heading only after the banked recovery (1.89 s)"),
-                      ("forward_travel_m", "as in calm air, and gusts"),
-                      ("lateral_travel_m", "the gust-turned roll-out is recovered by a banked turn, ~3.4 m wide")):
-    KNOWN_GAPS[("fw_aggressive_turnaround", "turbulence", _metric)] = (
-        f"turnaround in turbulence: {_why} (see the comment above KNOWN_GAPS)")
+# gives authority. It used to settle on its heading within 1.5 s on 3/8 seeds only: from inverted both ways
+# round to level are ~180°, and when a gust tipped Eq. (13)'s shorter-way choice to positive roll the nose fell
+# to -50° and the heading swung ~30° (seeds 1, 3, 6; 3.4 m banked recovery on seed 1). The mission now always
+# rolls out the negative way (roll_out_direction, missions/fw_aggressive_turnaround.toml): seed 1 settles at
+# 1.00 s with 0.29 m lateral travel [24 seeds: time 22/24, lateral 22/24, altitude 23/24, forward 0/24].
+# Rolling out about the nose instead of onto the reversed heading, or switching to the roll-out nearer inverted
+# level (15-20°), was tried and is worse (calm too). Also tried, 8 seeds each, and not kept: a roll-out
+# reference that rolls at 540-1000°/s instead of stepping to level (calm lateral 0.6-2.4 m); waiting for the
+# pitch rate to fall below 120-200°/s before the roll-out, as the paper's elevator is "near zero" then (calm
+# time 1.50-1.55 s); limiting each surface on its own instead of roll and pitch together (calm lateral 0.22 m,
+# but seeds 1 and 4 never settle on the heading). None moves the forward travel.
+KNOWN_GAPS[("fw_aggressive_turnaround", "turbulence", "forward_travel_m")] = (
+    "turnaround in turbulence: forward travel as in calm air (3.14 m on seed 1; 3.02-3.40 m over 24 seeds)")
 
 
 def _wind(mission: str, kind: str) -> str:

@@ -8,6 +8,7 @@ import pytest
 
 from unicontrol_offboard import frames as fr
 from unicontrol_offboard.control import State
+from unicontrol_offboard.control.attitude import attitude_error
 from unicontrol_offboard.missions.loader import MISSIONS_DIR, MissionError, load_mission
 from unicontrol_offboard.missions.metrics import compute_metrics, roll_lag_s
 from unicontrol_offboard.missions.segments import LineRef, SegmentContext
@@ -95,7 +96,8 @@ def test_turnaround_switches_on_vehicle_state():
     roll, pitch, yaw = fr.euler_from_q(r.q)
     assert abs(roll) == pytest.approx(math.pi) and abs(fr.wrap_pi(yaw - math.pi)) < 1e-9
     r = seg.reference(0.5, State(q=fr.q_from_euler(math.pi, math.radians(9), math.pi)))
-    assert seg.phase == "roll_out" and fr.euler_from_q(r.q)[0] == pytest.approx(0.0, abs=1e-9)
+    # the mission rolls out the negative way, the roll reference leading the aircraft's by 120°: 180° - 120°
+    assert seg.phase == "roll_out" and fr.euler_from_q(r.q)[0] == pytest.approx(math.radians(60), abs=1e-9)
     # still slow: the roll-out reference holds; flying again (|v| >= 0.75 x exit speed): an ordinary line
     # onto the reversed heading...
     r = seg.reference(0.6, State(q=fr.q_from_euler(0.3, 0.0, math.pi), v_b=(4.0, 0.0, 0.0)))
@@ -106,6 +108,42 @@ def test_turnaround_switches_on_vehicle_state():
     # ...and if the gusts have left the nose 50° short of it, a banked turn onto it (right: heading increases)
     r = seg.reference(0.8, State(q=fr.q_from_euler(0.0, 0.0, math.radians(130)), v_b=(8.0, 0.0, 0.0)))
     assert seg.phase == "level_capture" and fr.euler_from_q(r.q)[0] > math.radians(30)
+
+
+def _roll_out_segment(direction: str):
+    m = load_mission("fw_aggressive_turnaround")
+    seg = next(s for s in m.segments if s.kind == "turnaround")
+    seg.params = dict(seg.params, roll_out_direction=direction)
+    seg.begin(SegmentContext(State(p_i=(0.0, 0.0, -30.0), q=fr.q_from_euler(0, 0.2, 0.0)), math.pi / 2))
+    return seg
+
+
+@pytest.mark.parametrize("direction, sign", [("negative", -1.0), ("positive", 1.0)])
+def test_roll_out_rolls_the_chosen_way_from_either_side_of_inverted(direction, sign):
+    """Inverted with the wings 5° either side of 180°, nose 40° up, heading 5° off: Eq. (13)'s error to the
+    roll-out reference has its roll part in the chosen direction on both sides (the paper's step to level
+    leaves it to the sign of those 5°), then the reference becomes level flight within 90° of level."""
+    seg = _roll_out_segment(direction)
+    for roll_deg in (175.0, -175.0):
+        q = fr.q_from_euler(math.radians(roll_deg), math.radians(40), math.pi + math.radians(5))
+        e = attitude_error(q, seg.roll_out_reference(q))
+        assert sign * e[0] > 1.5  # rad: a big roll the chosen way, not a near-180° toss-up
+    # past the halfway point the reference is level flight itself, and it never leads past level
+    for roll_deg in (-sign * 80.0, -sign * 100.0):
+        q = fr.q_from_euler(math.radians(roll_deg), 0.1, math.pi)
+        assert seg.roll_out_reference(q) == pytest.approx(seg.q_level)
+    ref = seg.roll_out_reference(fr.q_from_euler(math.radians(-sign * 150.0), 0.1, math.pi))
+    assert fr.euler_from_q(ref)[0] == pytest.approx(math.radians(-sign * 30.0), abs=1e-9)  # 150° → 30°, 120° ahead
+
+
+def test_shortest_roll_out_is_the_papers_step_and_its_way_flips_at_inverted():
+    seg = _roll_out_segment("shortest")
+    signs = []
+    for roll_deg in (175.0, -175.0):
+        q = fr.q_from_euler(math.radians(roll_deg), math.radians(40), math.pi + math.radians(5))
+        assert seg.roll_out_reference(q) == seg.q_level
+        signs.append(math.copysign(1.0, attitude_error(q, seg.q_level)[0]))
+    assert signs[0] == -signs[1]  # 10° of roll decide which way round the step to level goes
 
 
 def test_roll_lag_by_cross_correlation():
@@ -151,9 +189,29 @@ BASE = (MISSIONS_DIR / "quad_rolling_flip_case1.toml").read_text()
     (lambda s: s.replace("[sil]\n", "[sil]\ncolour = 1\n"), "sil.colour"),
     (lambda s: s.replace("min = 350.0", "least = 350.0"), "criterion[0]"),
     (lambda s: s.replace("[[segment]]", "[[segment]", 1), "<syntax>"),
+    (lambda s: s.replace('kind = "rolling_flip"', 'kind = "rolling_flip"\ngains = { K_pd = -0.1 }'),
+     "segment[1].gains.K_pd"),
 ])
 def test_bad_mission_names_file_and_key(tmp_path, mutate, key):
     p = write(tmp_path, mutate(BASE))
     with pytest.raises(MissionError) as ei:
         load_mission(p)
     assert ei.value.key == key and str(p) in str(ei.value)
+
+
+TURN = (MISSIONS_DIR / "fw_aggressive_turnaround.toml").read_text()
+
+
+@pytest.mark.parametrize("line, problem", [
+    ('roll_out_direction = "left"', 'expected "shortest" or "positive" or "negative"'),
+    ("roll_out_direction = -1", 'expected "shortest"'),
+    ("roll_out_lead_deg = 180.0", "(0, 180)"),
+    ("roll_out_lead_deg = 0", "(0, 180)"),
+])
+def test_bad_roll_out_option_names_its_key(tmp_path, line, problem):
+    key = line.split(" =")[0]
+    text = "\n".join(line if ln.startswith(key + " =") else ln for ln in TURN.splitlines())
+    assert line in text
+    with pytest.raises(MissionError) as ei:
+        load_mission(write(tmp_path, text))
+    assert ei.value.key == f"segment[1].{key}" and problem in ei.value.problem

@@ -22,7 +22,7 @@ def test_mission_wide_override_replaces_segment_values_too():
     o = override_gains(m, ["K_pp=0.3"])
     assert o.gains["K_pp"] == 0.3
     assert "K_pp" not in o.segments[1].gains  # the whole flight flies 0.3, the harrier too
-    assert o.segments[1].gains["K_pd"] == 0.15  # its other own gains stay
+    assert o.segments[1].gains["K_pd"] == m.segments[1].gains["K_pd"] > 0  # its other own gains stay
     assert m.segments[1].gains["K_pp"] == 0.2 and "K_pp" not in m.gains  # the loaded mission is unchanged
 
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from ..airframe import AirframeError, load_airframe
-from .segments import SEGMENT_KINDS, SEGMENT_OPTIONAL, Segment
+from .segments import ROLL_OUT_SIGNS, SEGMENT_KINDS, SEGMENT_OPTIONAL, Segment
 from .wind_spec import WindSpecError, check_wind_spec
 
 MISSIONS_DIR = Path(__file__).resolve().parent.parent.parent / "missions"
@@ -230,6 +230,11 @@ def load_mission(name_or_path: str | Path) -> Mission:
             elif k == "origin":
                 if v not in ("start", "previous"):
                     raise MissionError(p, f"{key}.{k}", "expected \"start\" or \"previous\"")
+            elif k == "roll_out_direction":
+                if v not in ROLL_OUT_SIGNS:
+                    raise MissionError(p, f"{key}.{k}", "expected " + " or ".join(f'"{d}"' for d in ROLL_OUT_SIGNS))
+            elif k == "roll_out_lead_deg" and not (_num(v) and 0.0 < v < 180.0):
+                raise MissionError(p, f"{key}.{k}", "expected a number of degrees in (0, 180)")
             elif not _num(v) or not math.isfinite(v):
                 raise MissionError(p, f"{key}.{k}", "expected a number")
             elif k.endswith(("_s", "_m", "rate_deg_s", "s2", "_m_s")) and k not in ("roll_rate_deg_s",) and v < 0:

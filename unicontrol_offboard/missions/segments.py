@@ -225,6 +225,12 @@ class Segment:
         self.q_hover = q_from_euler(0.0, math.pi / 2, self.heading0)
         self.q_inverted = q_from_euler(math.pi, self.pitch, self.new_heading)
         self.q_level = q_from_euler(0.0, self.pitch, self.new_heading)
+        self.q_heading = q_from_euler(0.0, 0.0, self.new_heading)
+        # the 180° roll-out: "shortest" is the paper's step to level flight, which the attitude law (Eq. 13) takes
+        # the shorter way round — from inverted that is either way, decided by a few degrees of attitude;
+        # "positive"/"negative" always rolls that way (roll_out_reference)
+        self.roll_out_sign = ROLL_OUT_SIGNS[self.params.get("roll_out_direction", "shortest")]
+        self.roll_out_lead = math.radians(float(self.params.get("roll_out_lead_deg", 120.0)))
         # once flying again after the roll-out (airspeed back to level_speed), the exit is an ordinary line
         # onto the reversed heading — with the coordinated-turn capture if gusts have left it far off
         self.level_speed = float(self.params.get("level_speed_m_s", 0.75 * self.speed))
@@ -250,12 +256,30 @@ class Segment:
             return self._ref_line(t, st)
         if self.phase == "pitch_up":
             return Reference(p_i=self.hold, q=self.q_hover, position_control=self.position_control)
-        q = self.q_inverted if self.phase == "inverted" else self.q_level
+        q = self.q_inverted if self.phase == "inverted" else self.roll_out_reference(st.q)
         p_ref, _, _ = self.line.project(st.p_i)
         h = self.new_heading
         v_r = to_body(q, (self.speed * math.cos(h), self.speed * math.sin(h), 0.0))
         return Reference(p_i=p_ref, q=q, v_r=v_r, position_control=self.position_control)
 
+    def roll_out_reference(self, q_now) -> tuple:
+        """The roll-out's reference attitude. With a roll-out direction, while the wings are more than 90° from
+        level (roll φ about the reversed heading) the reference is level pitch and heading at a roll
+        ``roll_out_lead`` ahead of the aircraft's in that direction (never past level), so the attitude
+        error's roll part is well short of 180° and Eq. (13)'s shorter way is that direction; within 90° of
+        level it is level flight itself. Which way is better is the airframe's: the McFoamy rolls out far
+        better with its propeller's torque (missions/fw_aggressive_turnaround.toml)."""
+        if not self.roll_out_sign:
+            return self.q_level
+        phi = euler_from_q(qmul(qconj(self.q_heading), q_now))[0]
+        if math.cos(phi) >= 0.0:
+            return self.q_level
+        to_level = (-self.roll_out_sign * phi) % (2.0 * math.pi)  # roll still to go, the chosen way
+        return q_from_euler(phi + self.roll_out_sign * min(self.roll_out_lead, to_level), self.pitch,
+                            self.new_heading)
+
+
+ROLL_OUT_SIGNS = {"shortest": 0.0, "positive": 1.0, "negative": -1.0}
 
 SEGMENT_KINDS = {
     "hover": ("duration_s",),
@@ -273,5 +297,5 @@ SEGMENT_OPTIONAL = {
              "turn_bank_deg"),
     "rolling_harrier": ("pitch_deg", "heading_deg", "origin", "duration_s"),
     "turnaround": ("exit_pitch_deg", "switch_pitch_deg", "inverted_tolerance_deg", "level_speed_m_s",
-                   "turn_bank_deg"),
+                   "turn_bank_deg", "roll_out_direction", "roll_out_lead_deg"),
 }
