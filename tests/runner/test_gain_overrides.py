@@ -72,6 +72,7 @@ def test_segment_override_reaches_the_controller(tmp_path):
     out = tmp_path / "out"
     proc = run_fly(mission, "--log-dir", out, "--gain", "still:K_pp=0", "--gain", "still:K_pd=0")
     assert proc.returncode == 0, proc.stderr
+    assert "gains from the command line: still:K_pp=0 still:K_pd=0" in proc.stderr  # said before arming
     _, rows = read_csv(out / "flight.csv")
     theta = {0: [], 1: []}
     for r in rows:

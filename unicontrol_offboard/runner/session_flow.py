@@ -137,6 +137,8 @@ def execute(setup: FlightSetup) -> int:
                             "plant_set": setup.plant_set, "plant_command": " ".join(plant.cmd)}
         _connect(link, plant, setup.timeout_s)
         status.event(f"connected: {link.vehicle}")
+        if setup.gain_overrides:
+            status.event("gains from the command line: " + " ".join(setup.gain_overrides))
         link.request_streams(rate_hz=setup.rate_hz)
         if setup.connect is not None:
             _check_start_condition(link, m, setup.connect)
