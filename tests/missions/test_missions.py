@@ -134,6 +134,8 @@ def test_roll_out_rolls_the_chosen_way_from_either_side_of_inverted(direction, s
         assert seg.roll_out_reference(q) == pytest.approx(seg.q_level)
     ref = seg.roll_out_reference(fr.q_from_euler(math.radians(-sign * 150.0), 0.1, math.pi))
     assert fr.euler_from_q(ref)[0] == pytest.approx(math.radians(-sign * 30.0), abs=1e-9)  # 150° → 30°, 120° ahead
+    # nose within 20° of vertical (a dive): no roll angle to lead, the reference is level flight
+    assert seg.roll_out_reference(fr.q_from_euler(math.pi, math.radians(-75), math.pi)) == seg.q_level
 
 
 def test_shortest_roll_out_is_the_papers_step_and_its_way_flips_at_inverted():

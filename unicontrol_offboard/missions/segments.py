@@ -267,19 +267,21 @@ class Segment:
         level (roll φ about the reversed heading) the reference is level pitch and heading at a roll
         ``roll_out_lead`` ahead of the aircraft's in that direction (never past level), so the attitude
         error's roll part is well short of 180° and Eq. (13)'s shorter way is that direction; within 90° of
-        level it is level flight itself. Which way is better is the airframe's: the McFoamy rolls out far
+        level it is level flight itself (also with the nose within 20° of vertical, where the roll angle is
+        ill-defined). Which way is better is the airframe's: the McFoamy rolls out far
         better with its propeller's torque (missions/fw_aggressive_turnaround.toml)."""
         if not self.roll_out_sign:
             return self.q_level
-        phi = euler_from_q(qmul(qconj(self.q_heading), q_now))[0]
-        if math.cos(phi) >= 0.0:
-            return self.q_level
+        phi, theta, _ = euler_from_q(qmul(qconj(self.q_heading), q_now))
+        if math.cos(phi) >= 0.0 or abs(theta) > ROLL_OUT_MAX_PITCH_RAD:
+            return self.q_level  # upright enough, or nose near vertical where a roll angle means little
         to_level = (-self.roll_out_sign * phi) % (2.0 * math.pi)  # roll still to go, the chosen way
         return q_from_euler(phi + self.roll_out_sign * min(self.roll_out_lead, to_level), self.pitch,
                             self.new_heading)
 
 
 ROLL_OUT_SIGNS = {"shortest": 0.0, "positive": 1.0, "negative": -1.0}
+ROLL_OUT_MAX_PITCH_RAD = math.radians(70.0)  # the one-way roll-out's roll reference only below this pitch
 
 SEGMENT_KINDS = {
     "hover": ("duration_s",),
