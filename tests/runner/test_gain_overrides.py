@@ -85,3 +85,27 @@ def test_segment_override_reaches_the_controller(tmp_path):
     assert g["segments"] == {"still": {"K_pp": 0.0, "K_pd": 0.0}} and g["mission"] == {}
     assert g["overrides"] == ["still:K_pp=0", "still:K_pd=0"] and g["airframe"] == "quadrotor"
     assert all(math.isfinite(float(r["f_c_n"])) for r in rows)
+
+
+def test_gains_outside_sect_3_4_are_warned_about_before_arming():
+    """K_pd 1.0 with the quadrotor's K_pp 0.08: 4 K_pp m / K_pd² = 0.33 < f_c,max = 29 N — the position condition
+    of Sect. 3.4 fails for that segment (a warning: the condition is sufficient, not necessary); the mission's
+    own gains meet every condition, so its flights warn about nothing."""
+    from unicontrol_offboard.airframe import load_airframe
+    from unicontrol_offboard.runner.session_flow import gain_warnings
+
+    m = load_mission("quad_hover")
+    af = load_airframe(m.airframe)
+    assert gain_warnings(m, af) == []
+    (w,) = gain_warnings(override_gains(m, ["hover:K_pd=1.0"]), af)
+    assert w.startswith("segment hover: Sect. 3.4 position condition") and "does not hold" in w
+    assert len(gain_warnings(override_gains(m, ["K_pd=1.0"]), af)) == 1 + sum(1 for s in m.segments if s.gains)
+
+
+def test_warning_is_printed_and_reported(tmp_path):
+    out = tmp_path / "out"
+    proc = run_fly(write_mission(tmp_path / "m.toml", duration_s=0.5), "--log-dir", out, "--gain", "K_ap=0")
+    warned = [ln for ln in proc.stderr.splitlines() if ln.startswith("warning: ")]
+    assert any(ln.startswith("warning: the mission: Sect. 3.4 attitude_p condition") for ln in warned), proc.stderr
+    assert proc.stderr.index(warned[-1]) < proc.stderr.index("armed, OFFBOARD")  # said before arming
+    assert read_report(out)["gains"]["warnings"] == [ln.removeprefix("warning: ") for ln in warned]

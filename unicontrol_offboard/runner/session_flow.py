@@ -107,6 +107,18 @@ def _connect(link, plant: SilPlant | None, timeout_s: float):
                 raise VehicleTimeout(link.url, timeout_s, "the SIL plant runs but sends nothing") from None
 
 
+def gain_warnings(m: Mission, af: Airframe) -> list[str]:
+    """Sect. 3.4's stability conditions that the gains flown (the mission's, and each segment's own set) do not
+    meet, one line each. The position condition is sufficient, not necessary (control/gains_check.py): a
+    warning, not a refusal."""
+    from ..control.gains_check import check_conditions
+
+    base = af.gains.with_values(**m.gains)
+    sets = [("the mission", base)] + [(f"segment {s.name}", base.with_values(**s.gains)) for s in m.segments if s.gains]
+    return [f"{where}: Sect. 3.4 {c.name} condition {c.expression} does not hold (value {c.value:.4g}, limit {c.limit:.4g})"
+            for where, g in sets for c in check_conditions(af, g) if not c.holds]
+
+
 def execute(setup: FlightSetup) -> int:
     m, af = setup.mission, setup.airframe
     out = setup.log_dir
@@ -122,7 +134,9 @@ def execute(setup: FlightSetup) -> int:
     # the gains flown, as the mission (after any --gain) sets them over the airframe's own (Table 3) values
     extra["gains"] = {"airframe": m.airframe, "mission": m.gains,
                       "segments": {s.name: s.gains for s in m.segments if s.gains},
-                      "overrides": list(setup.gain_overrides)}
+                      "overrides": list(setup.gain_overrides), "warnings": gain_warnings(m, af)}
+    for w in extra["gains"]["warnings"]:
+        status.event(f"warning: {w}")
     exit_code = 1
     try:
         url = setup.connect or "udpin:127.0.0.1:0"
