@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 from pathlib import Path
 
 import numpy as np
@@ -93,31 +94,92 @@ class FlightLog:
 
     def arrays(self) -> dict:
         """Numeric columns as arrays, plus the grouped views the metrics use."""
-        if not self.rows:
-            return {}
-        idx = {c: i for i, c in enumerate(self.cols)}
+        return arrays_from_rows(self.cols, self.rows, self.output_names)
 
-        def col(name, dtype=float):
-            return np.array([r[idx[name]] for r in self.rows], dtype=dtype)
 
-        def group(*names):
-            return np.stack([col(n) for n in names], axis=1)
+def arrays_from_rows(cols: list[str], rows: list[list], output_names: tuple[str, ...]) -> dict:
+    """The metrics' and plots' view of a log (``FlightLog.arrays``), from its column names and rows."""
+    if not rows:
+        return {}
+    idx = {c: i for i, c in enumerate(cols)}
 
-        return {
-            "t": col("t_s"),
-            "segment": col("segment", int),
-            "phase": [r[idx["phase"]] for r in self.rows],
-            "maneuver": col("maneuver", int).astype(bool),
-            "p_i": group("p_n_m", "p_e_m", "p_d_m"),
-            "q": group("q0", "q1", "q2", "q3"),
-            "omega_b": group("w_x_rad_s", "w_y_rad_s", "w_z_rad_s"),
-            "p_ref": group("ref_p_n_m", "ref_p_e_m", "ref_p_d_m"),
-            "q_ref": group("ref_q0", "ref_q1", "ref_q2", "ref_q3"),
-            "q_aug": group("aug_q0", "aug_q1", "aug_q2", "aug_q3"),
-            "f_c": col("f_c_n"),
-            "line_heading_deg": col("line_heading_deg"),
-            "line_cross_m": col("line_cross_m"),
-            "latency_us": col("latency_us"),
-            "u": group(*[f"u_{n}" for n in self.output_names]),
-            "saturated": col("saturated", int).astype(bool),
-        }
+    def col(name, dtype=float):
+        return np.array([r[idx[name]] for r in rows], dtype=dtype)
+
+    def group(*names):
+        return np.stack([col(n) for n in names], axis=1)
+
+    return {
+        "t": col("t_s"),
+        "segment": col("segment", int),
+        "phase": [r[idx["phase"]] for r in rows],
+        "maneuver": col("maneuver", int).astype(bool),
+        "p_i": group("p_n_m", "p_e_m", "p_d_m"),
+        "q": group("q0", "q1", "q2", "q3"),
+        "omega_b": group("w_x_rad_s", "w_y_rad_s", "w_z_rad_s"),
+        "p_ref": group("ref_p_n_m", "ref_p_e_m", "ref_p_d_m"),
+        "q_ref": group("ref_q0", "ref_q1", "ref_q2", "ref_q3"),
+        "q_aug": group("aug_q0", "aug_q1", "aug_q2", "aug_q3"),
+        "f_c": col("f_c_n"),
+        "line_heading_deg": col("line_heading_deg"),
+        "line_cross_m": col("line_cross_m"),
+        "latency_us": col("latency_us"),
+        "u": group(*[f"u_{n}" for n in output_names]),
+        "saturated": col("saturated", int).astype(bool),
+    }
+
+
+class LogFormatError(ValueError):
+    """A flight.csv that is not one of ours (message names the file, and the line or column)."""
+
+
+def read_log(path: Path) -> tuple[tuple[str, ...], dict]:
+    """A flight.csv written by :class:`FlightLog`, read back: (actuator output names, ``arrays_from_rows``).
+    Comment lines (``#``) are skipped; the text columns (``phase``) stay text, the rest become numbers
+    (``True``/``False`` as 1/0). Raises :class:`LogFormatError` naming the file and the line or column."""
+    path = Path(path)
+    try:
+        with open(path, newline="", encoding="utf-8") as f:
+            lines = [ln for ln in f if not ln.startswith("#")]
+    except (OSError, UnicodeDecodeError) as exc:
+        raise LogFormatError(f"{path}: cannot read ({exc})") from None
+    reader = csv.reader(lines)
+    header = next(reader, None)
+    if not header:
+        raise LogFormatError(f"{path}: empty, no header line")
+    outputs = tuple(c[2:] for c in header if c.startswith("u_"))
+    missing = [c for c in columns(outputs) if c not in header]
+    if missing:
+        raise LogFormatError(f"{path}: not a unicontrol flight log: no column {missing[0]!r}")
+    text = {header.index("phase")}
+    rows = []
+    for n, r in enumerate(reader, start=2):
+        if len(r) != len(header):
+            if not r:
+                continue
+            raise LogFormatError(f"{path}: data row {n}: {len(r)} fields, the header has {len(header)}")
+        try:
+            rows.append([v if i in text else _number(v) for i, v in enumerate(r)])
+        except ValueError:
+            bad = next(header[i] for i, v in enumerate(r) if i not in text and not _is_number(v))
+            raise LogFormatError(f"{path}: data row {n}: column {bad!r} is not a number") from None
+    return outputs, arrays_from_rows(header, rows, outputs)
+
+
+def _number(v: str) -> float:
+    """A CSV field as written by ``str`` / ``csv.writer``: a float, ``True``/``False``, or empty (None)."""
+    if v == "True":
+        return 1.0
+    if v == "False":
+        return 0.0
+    return math.nan if v == "" else float(v)
+
+
+def _is_number(v: str) -> bool:
+    if v in ("True", "False", ""):
+        return True
+    try:
+        float(v)
+    except ValueError:
+        return False
+    return True
