@@ -72,7 +72,7 @@ def test_sweep_json_holds_each_flights_own_report_values(tmp_path):
     (["quad_hover", "--seeds", "2", "--plant-set", "thrust_scale"], "NAME=VALUE"),
     (["quad_hover", "--seeds", "2", "--wind", "gale:9"], "--wind"),
     (["quad_hover", "--seeds", "2", "--gain", "hover:K_pp=-1"], "--gain"),
-    (["quad_hover", "--seeds", "2", "--gain", "climb:K_pp=1"], "no segment 'climb'"),
+    (["quad_hover", "--seeds", "2", "--gain", "climb:K_pp=1"], "no mission given has a segment 'climb'"),
 ])
 def test_bad_option_exit_2(tmp_path, args, needle):
     proc = run_sweep(*args, "--log-dir", tmp_path / "logs")
@@ -131,3 +131,11 @@ def test_flight_without_report_is_a_listed_failure(tmp_path):
     assert fl["crashed"] and not fl["passed"] and fl["exit_code"] != 0
     assert f"seed 1: crashed or no report, exit {fl['exit_code']}: stopped after 0.2 s wall" in proc.stdout
     assert "0/1" in proc.stdout
+
+
+def test_a_segment_gain_goes_to_the_missions_that_have_that_segment():
+    from unicontrol_offboard.cli.sweep import gains_for
+
+    items = ["K_ad=16", "harrier:K_pi=0.2", " harrier : K_pd=0.1", "hover:K_pi=0.02"]
+    assert gains_for(["level", "harrier", "exit"], items) == ["K_ad=16", "harrier:K_pi=0.2", " harrier : K_pd=0.1"]
+    assert gains_for(["takeoff", "settle", "hover"], items) == ["K_ad=16", "hover:K_pi=0.02"]

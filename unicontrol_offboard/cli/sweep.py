@@ -78,6 +78,7 @@ class Flight:
     name: str          # the mission's own name
     seed: int
     log_dir: Path
+    gains: list = field(default_factory=list)  # the --gain items that apply to this mission
     rc: int | None = None
     report: dict | None = None
     note: str = ""     # last stderr line (or why it was stopped)
@@ -99,9 +100,20 @@ def _fly_cmd(f: Flight, args) -> list[str]:
         cmd += ["--wind", args.wind]
     for s in args.plant_set:
         cmd += ["--plant-set", s]
-    for g in args.gains:
+    for g in f.gains:
         cmd += ["--gain", g]
     return cmd
+
+
+def gains_for(segment_names: list[str], items: list[str]) -> list[str]:
+    """The ``--gain`` items one mission of a sweep flies: every mission-wide ``NAME=VALUE``, and the
+    ``SEGMENT:NAME=VALUE`` items whose segment it has (several missions rarely share their segment names)."""
+    out = []
+    for item in items:
+        seg, colon, _ = item.partition("=")[0].rpartition(":")
+        if not colon or seg.strip() in segment_names:
+            out.append(item)
+    return out
 
 
 def _last_line(path: Path) -> str:
@@ -252,23 +264,31 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"--wind {args.wind!r}: {exc}") from None
     missions = []
     for m in args.missions:
-        mission, _ = load_with_gains(m, args.gains)  # bad mission, airframe or --gain: refused before any flight
-        if any(mission.name == other.name for _, other in missions):
+        mission, _ = load_with_gains(m, [])  # a bad mission or airframe: refused before any flight
+        if any(mission.name == other.name for _, other, _ in missions):
             raise UsageError(f"mission {mission.name} is given twice")
-        missions.append((m, mission))
+        names = [seg.name for seg in mission.segments]
+        mine = gains_for(names, args.gains)
+        load_with_gains(m, mine)  # a bad --gain value: refused before any flight
+        missions.append((m, mission, mine))
+    for item in args.gains:  # a segment item that no mission has is a typo, not a choice
+        if not any(item in mine for _, _, mine in missions):
+            seg = item.partition("=")[0].rpartition(":")[0]
+            raise UsageError(f"--gain {item!r}: no mission given has a segment {seg.strip()!r}")
     with tempfile.TemporaryDirectory(prefix="unicontrol-sweep-") as tmp:
         base = args.log_dir or Path(tmp)
-        flights = [Flight(m, mission.name, s, base / f"{mission.name}-s{s}") for m, mission in missions for s in seeds]
+        flights = [Flight(m, mission.name, s, base / f"{mission.name}-s{s}", mine)
+                   for m, mission, mine in missions for s in seeds]
         refused = fly_all(flights, args)
         if refused is not None:
             why = refused.note.removeprefix("unicontrol: error: ")
             raise UsageError(f"{refused.name} seed {refused.seed}: the flight refused its input: {why}")
     out = {"seeds": seeds, "wind": args.wind, "plant_set": list(args.plant_set), "gains": list(args.gains),
            "missions": {}}
-    for m, mission in missions:
+    for m, mission, mine in missions:
         s = summarise(mission, [f for f in flights if f.name == mission.name])
         s["wind"] = args.wind or mission.sil.wind
-        s["gain_overrides"] = list(args.gains)
+        s["gain_overrides"] = list(mine)
         out["missions"][mission.name] = s
         print_table(mission.name, s)
     out["passed"] = all(f.passed for f in flights)
