@@ -108,10 +108,15 @@ def _fly_cmd(f: Flight, args) -> list[str]:
 def gains_for(segment_names: list[str], items: list[str]) -> list[str]:
     """The ``--gain`` items one mission of a sweep flies: every mission-wide ``NAME=VALUE``, and the
     ``SEGMENT:NAME=VALUE`` items whose segment it has (several missions rarely share their segment names)."""
+    from ..missions.loader import GainOverrideError, split_gain_item
+
     out = []
     for item in items:
-        seg, colon, _ = item.partition("=")[0].rpartition(":")
-        if not colon or seg.strip() in segment_names:
+        try:
+            seg = split_gain_item(item)[0]
+        except GainOverrideError:
+            seg = None  # malformed: every mission gets it, and fly refuses it by name
+        if seg is None or seg in segment_names:
             out.append(item)
     return out
 
@@ -273,8 +278,8 @@ def run(args: argparse.Namespace) -> int:
         missions.append((m, mission, mine))
     for item in args.gains:  # a segment item that no mission has is a typo, not a choice
         if not any(item in mine for _, _, mine in missions):
-            seg = item.partition("=")[0].rpartition(":")[0]
-            raise UsageError(f"--gain {item!r}: no mission given has a segment {seg.strip()!r}")
+            from ..missions.loader import split_gain_item
+            raise UsageError(f"--gain {item!r}: no mission given has a segment {split_gain_item(item)[0]!r}")
     with tempfile.TemporaryDirectory(prefix="unicontrol-sweep-") as tmp:
         base = args.log_dir or Path(tmp)
         flights = [Flight(m, mission.name, s, base / f"{mission.name}-s{s}", mine)

@@ -113,6 +113,16 @@ def parse_gain_value(name: str, text: str, known=GAIN_KEYS):
     raise GainOverrideError(f"{name}={text}: expected one value" + (" or three" if name in ("K_ap", "K_ad") else ""))
 
 
+def split_gain_item(item: str) -> tuple[str | None, str, str]:
+    """A ``--gain`` item ``[SEGMENT:]NAME=VALUE`` → (segment name or None, gain name, value text), stripped.
+    Raises :class:`GainOverrideError` without ``=``."""
+    lhs, eq, text = item.partition("=")
+    if not eq:
+        raise GainOverrideError(f"{item!r}: expected NAME=VALUE or SEGMENT:NAME=VALUE")
+    seg, colon, name = lhs.strip().rpartition(":")
+    return (seg.strip() if colon else None), name.strip(), text
+
+
 def override_gains(mission: "Mission", items: list[str]) -> "Mission":
     """The mission with command-line gain overrides applied (``fly`` / ``sweep --gain``), each item
     ``NAME=VALUE`` or ``SEGMENT:NAME=VALUE``:
@@ -126,13 +136,9 @@ def override_gains(mission: "Mission", items: list[str]) -> "Mission":
     per_segment: list[tuple[str, str, object]] = []
     names = [s.name for s in mission.segments]
     for item in items:
-        lhs, eq, text = item.partition("=")
-        if not eq:
-            raise GainOverrideError(f"{item!r}: expected NAME=VALUE or SEGMENT:NAME=VALUE")
-        seg, colon, name = lhs.strip().rpartition(":")
-        name, seg = name.strip(), seg.strip()
+        seg, name, text = split_gain_item(item)
         value = parse_gain_value(name, text)
-        if colon:
+        if seg is not None:
             if seg not in names:
                 raise GainOverrideError(f"{item!r}: mission {mission.name} has no segment {seg!r} "
                                         f"(segments: {', '.join(names)})")

@@ -269,7 +269,8 @@ class Segment:
         error's roll part is well short of 180° and Eq. (13)'s shorter way is that direction; within 90° of
         level it is level flight itself (also with the nose within 20° of vertical, where the roll angle is
         ill-defined). Which way is better is the airframe's: the McFoamy rolls out far
-        better with its propeller's torque (missions/fw_aggressive_turnaround.toml)."""
+        better at a negative roll rate, the way its propeller's reaction torque rolls it
+        (missions/fw_aggressive_turnaround.toml)."""
         if not self.roll_out_sign:
             return self.q_level
         phi, theta, _ = euler_from_q(qmul(qconj(self.q_heading), q_now))

@@ -161,7 +161,7 @@ def read_log(path: Path) -> tuple[tuple[str, ...], dict]:
         try:
             rows.append([v if i in text else _number(v) for i, v in enumerate(r)])
         except ValueError:
-            bad = next(header[i] for i, v in enumerate(r) if i not in text and not _is_number(v))
+            bad = next(header[i] for i, v in enumerate(r) if i not in text and not _parses(v))
             raise LogFormatError(f"{path}: data row {n}: column {bad!r} is not a number") from None
     return outputs, arrays_from_rows(header, rows, outputs)
 
@@ -175,11 +175,9 @@ def _number(v: str) -> float:
     return math.nan if v == "" else float(v)
 
 
-def _is_number(v: str) -> bool:
-    if v in ("True", "False", ""):
-        return True
+def _parses(v: str) -> bool:
     try:
-        float(v)
+        _number(v)
     except ValueError:
         return False
     return True
