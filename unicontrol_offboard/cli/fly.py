@@ -57,18 +57,25 @@ def _parse_sets(items: list[str]) -> dict:
     return out
 
 
-def load_with_gains(name: str, gains: list[str]):
-    """The mission named on the command line, with its ``--gain`` overrides applied (UsageError if either is bad)."""
+def load_with_gains(name: str, gains: list[str], sil: bool = False):
+    """The mission named on the command line, with its ``--gain`` overrides applied (UsageError if either is bad,
+    or, with ``sil``, if the embedded SIL has no plant model of the mission's airframe)."""
     from . import UsageError
+    from ..runner.sil import sil_airframes
 
     try:
         mission = load_mission(name)
         airframe = load_airframe(mission.airframe)
-        return override_gains(mission, gains), airframe
+        mission = override_gains(mission, gains)
     except (MissionError, AirframeError) as exc:
         raise UsageError(str(exc)) from None
     except GainOverrideError as exc:
         raise UsageError(f"--gain {exc}") from None
+    if sil and airframe.name not in sil_airframes():
+        raise UsageError(f"{mission.path}: mission.airframe: the embedded SIL has no plant model of the "
+                         f"{airframe.name!r} (it has: {', '.join(sil_airframes())}); fly it against a vehicle "
+                         "or PX4 SITL with --connect URL")
+    return mission, airframe
 
 
 def run(args: argparse.Namespace) -> int:
@@ -76,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
     from ..runner.flight import Terminated
     from ..runner.session_flow import FlightSetup, execute
 
-    mission, airframe = load_with_gains(args.mission, args.gains)
+    mission, airframe = load_with_gains(args.mission, args.gains, sil=args.connect is None)
     if args.connect is not None:
         sil_only = [o for o, given in (("--realtime", args.realtime), ("--seed", args.seed is not None),
                                        ("--wind", args.wind is not None), ("--plant-set", bool(args.plant_set)))

@@ -269,7 +269,7 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"--wind {args.wind!r}: {exc}") from None
     missions = []
     for m in args.missions:
-        mission, _ = load_with_gains(m, [])  # a bad mission or airframe: refused before any flight
+        mission, _ = load_with_gains(m, [], sil=True)  # a bad mission or airframe: refused before any flight
         if any(mission.name == other.name for _, other, _ in missions):
             raise UsageError(f"mission {mission.name} is given twice")
         names = [seg.name for seg in mission.segments]

@@ -153,12 +153,19 @@ def override_gains(mission: "Mission", items: list[str]) -> "Mission":
     return replace(mission, gains={**mission.gains, **whole}, segments=segments)
 
 
+def shipped_missions(directory: Path = MISSIONS_DIR) -> list[Path]:
+    """The mission files in ``directory`` (default: this repository's ``missions/``), by name."""
+    return sorted(directory.glob("*.toml"))
+
+
 def load_mission(name_or_path: str | Path) -> Mission:
     p = Path(name_or_path)
-    if p.suffix != ".toml":
+    by_name = p.suffix != ".toml"
+    if by_name:
         p = MISSIONS_DIR / f"{name_or_path}.toml"
     if not p.is_file():
-        raise MissionError(p, "<file>", "no such mission file")
+        known = ", ".join(m.stem for m in shipped_missions()) if by_name else ""
+        raise MissionError(p, "<file>", "no such mission file" + (f" (missions: {known})" if known else ""))
     try:
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:

@@ -19,6 +19,16 @@ import time
 from pathlib import Path
 
 
+MODELS_DIR = Path(__file__).resolve().parent.parent.parent / "airframes" / "jsbsim" / "aircraft"
+
+
+def sil_airframes() -> tuple[str, ...]:
+    """The airframes the embedded SIL can fly: those with a JSBSim model, ``airframes/jsbsim/aircraft/NAME/NAME.xml``
+    (the files the plant loads; the others fly only against a real vehicle, with ``--connect``)."""
+    return tuple(sorted(d.name for d in MODELS_DIR.iterdir() if (d / f"{d.name}.xml").is_file())) \
+        if MODELS_DIR.is_dir() else ()
+
+
 def free_udp_port(host: str = "127.0.0.1") -> int:
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         s.bind((host, 0))
