@@ -17,7 +17,10 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
+
+from unicontrol_offboard.runner.csvlog import read_log
 
 ROOT = Path(__file__).resolve().parents[2]
 MISSIONS = ["quad_hover", "quad_rolling_flip_case1", "quad_rolling_flip_case2", "fw_level_flight",
@@ -122,3 +125,32 @@ def test_criterion(reports, mission, kind, criterion):
     assert rep is not None, text[-2000:]
     c = next(c for c in rep["criteria"] if c["name"] == criterion)
     assert c["passed"], f"{criterion} = {c['value']} (limit {c['limit']})"
+
+
+def test_turnaround_actuators_as_the_paper_describes_them(reports):
+    """Sect. 5.3.4 (Fig. 18): "At t = 0 s the elevator (u_3) saturates to give a large pitching moment, and the
+    thruster (u_1) also saturates to increase the slipstream speed over the elevator" (Sect. 4.2.2); "just
+    before t = 0.6 s [inverted level flight] ... the elevator deflection is near zero, but now the aircraft
+    wants to roll 180° into level flight, and therefore the aileron saturates (u_2) ... by saturating the
+    thruster"; "at the end of the maneuver ... all the control surfaces are near zero". The calm flight, from
+    its CSV log. It also shows that the forward excursion (the known gap above) is flown at full authority."""
+    _, rep, text = reports[("fw_aggressive_turnaround", "calm")]
+    assert rep is not None, text[-2000:]
+    outputs, a = read_log(Path(rep["outputs"]["log"]))
+    u = {name: a["u"][:, i] for i, name in enumerate(outputs)}  # PX4-normalised: throttle 0..1, servos -1..1
+    phase, man = np.array(a["phase"]), a["maneuver"]
+    full = {n: (u[n] >= 0.99) if n == "throttle" else (np.abs(u[n]) >= 0.99) for n in outputs}
+
+    pitch_up = man & np.isin(phase, ["pitch_up", "inverted"])  # from t = 0 to inverted level flight
+    assert pitch_up.sum() >= 40
+    assert full["elevator"][pitch_up].mean() >= 0.85 and full["throttle"][pitch_up].mean() >= 0.85
+    assert np.all(u["elevator"][pitch_up][:10] <= -0.99)  # saturated from the first steps, nose up (−1)
+
+    roll_out = man & (phase == "roll_out")
+    assert roll_out.sum() >= 20
+    assert full["aileron"][roll_out].mean() >= 0.8 and full["throttle"][roll_out].mean() >= 0.8
+    assert np.abs(u["elevator"][roll_out]).mean() <= 0.2  # "the elevator deflection is near zero"
+
+    last = a["t"] >= a["t"][-1] - 1.0  # the end of the flight, level on the reversed heading
+    for n in ("aileron", "elevator", "rudder"):
+        assert np.abs(u[n][last]).max() <= 0.25, n

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 import re
+from pathlib import Path
 
 import pytest
 
@@ -81,6 +82,21 @@ def test_report_has_the_issue_keys_with_their_types(flights, which):
     for k in ("max_position_error_m", "final_position_error_m", "altitude_drop_m", "maneuver_duration_s"):
         assert isinstance(m[k], float) and math.isfinite(m[k]), k
     assert set(m["max_euler_error_deg"]) == {"roll", "pitch", "yaw"}
+
+
+@pytest.mark.parametrize("which", ["pass", "fail"])
+def test_report_names_the_files_the_flight_left(flights, which):
+    _, out = flights[which]
+    o = read_report(out)["outputs"]
+    assert Path(o["log"]) == out / "flight.csv" and Path(o["tlog"]) == out / "flight.tlog"
+    assert Path(o["report"]) == out / "report.json" and Path(o["plant_log"]) == out / "plant.log"
+    for key in ("log", "tlog", "report", "plant_log"):
+        assert Path(o[key]).is_file(), key
+    if which == "pass":  # flown with --plot: the figures, each there (written after the report's first version)
+        assert sorted(Path(p).name for p in o["plots"]) == ["actuators.png", "attitude.png", "position.png"]
+        assert all(Path(p).is_file() and Path(p).parent == out for p in o["plots"])
+    else:
+        assert o["plots"] == []
 
 
 def test_two_flights_side_by_side_used_their_own_ports(flights):

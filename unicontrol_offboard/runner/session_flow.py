@@ -206,15 +206,25 @@ def execute(setup: FlightSetup) -> int:
             plant.stop()
         log.close()
     arrays = log.arrays()
+    extra["outputs"] = {"log": str(out / "flight.csv"), "tlog": str(out / "flight.tlog"),
+                        "report": str(out / "report.json"), "plots": []}
+    if plant is not None:
+        extra["outputs"]["plant_log"] = str(out / "plant.log")
     report = build_report(m, result, arrays, extra)
-    write_report(report, out / "report.json")
-    if setup.report_path is not None:
-        write_report(report, setup.report_path)
+
+    def write_reports() -> None:
+        write_report(report, out / "report.json")
+        if setup.report_path is not None:
+            write_report(report, setup.report_path)
+
+    write_reports()  # before the plots: a failing plot must not cost the report
     if setup.plot and arrays:
         from .plots import plot_flight
 
         paths = plot_flight(arrays, af.outputs, out, m.name)
         status.event("plots: " + ", ".join(str(p) for p in paths))
+        report["outputs"]["plots"] = [str(p) for p in paths]
+        write_reports()
     if not setup.quiet:
         print(summary_table(report))
         print(f"log: {out / 'flight.csv'}  tlog: {out / 'flight.tlog'}  report: {out / 'report.json'}")
