@@ -173,6 +173,33 @@ def test_metrics_on_a_synthetic_flight():
     assert m["final_position_error_m"] == pytest.approx(3.0)
 
 
+def test_turnaround_metrics_on_a_synthetic_turnaround():
+    """A kinematic turnaround with known answers: north at 8 m/s decelerating at 16 m/s² from the maneuver start
+    (t = 0.5 s) — 2 m forward at most —, 0.3 m east and 0.8 m up at most; the nose pitches over at 300°/s
+    (vertical at +0.3 s, inverted with the reversed heading at +0.6 s), then rolls 180° in 0.4 s to level."""
+    t = np.arange(0.0, 3.0, 0.005)
+    tau = np.clip(t - 0.5, 0.0, None)
+    man = (t >= 0.5) & (t <= 2.5)
+    fwd = np.where(tau < 0.5, 8.0 * tau - 8.0 * tau**2, 2.0 - 8.0 * np.minimum(tau - 0.5, 1.0) ** 2)
+    p = np.stack([fwd, 0.3 * np.sin(np.pi * np.minimum(tau, 1.0) / 2.0) ** 2, -0.8 * np.sin(np.pi * np.minimum(tau, 0.5)) ** 2], axis=1)
+    theta = np.radians(np.clip(300.0 * tau, 0.0, 180.0))
+    phi = np.radians(np.clip(450.0 * (tau - 0.6), 0.0, 180.0))
+    q = np.array([fr.qmul((math.cos(a / 2), 0.0, math.sin(a / 2), 0.0), (math.cos(b / 2), math.sin(b / 2), 0.0, 0.0))
+                  for a, b in zip(theta, phi)])
+    phase = np.where(tau < 0.15, "pitch_up", np.where(tau < 0.6, "inverted", np.where(tau < 1.0, "roll_out", "level")))
+    log = {"t": t, "p_i": p, "p_ref": p, "q": q, "q_ref": q, "omega_b": np.zeros((t.size, 3)), "maneuver": man,
+           "phase": list(phase)}
+    m = compute_metrics(log, "turnaround")
+    assert m["forward_travel_m"] == pytest.approx(2.0, abs=1e-3)
+    assert m["lateral_travel_m"] == pytest.approx(0.3, abs=1e-3)
+    assert m["altitude_change_m"] == pytest.approx(0.8, abs=1e-3) and m["altitude_gain_m"] == pytest.approx(0.8, abs=1e-3)
+    assert m["heading_change_deg"] == pytest.approx(180.0, abs=1e-6)
+    assert m["pitch_peak_deg"] == pytest.approx(90.0, abs=1.0) and m["pitch_peak_time_s"] == pytest.approx(0.3, abs=0.006)
+    assert m["roll_out_start_s"] == pytest.approx(0.6, abs=0.006)
+    # heading within 15° of reversed and wings within 30° of level from φ = 150°: 0.6 + 150/450 s
+    assert m["turnaround_time_s"] == pytest.approx(0.6 + 150.0 / 450.0, abs=0.006)
+
+
 def write(tmp_path, text):
     p = Path(tmp_path) / "m.toml"
     p.write_text(text)

@@ -127,6 +127,15 @@ def compute_metrics(log: dict, kind: str) -> dict:
         out["lateral_travel_m"] = float(np.abs(lat).max())
         out["altitude_change_m"] = float(np.abs(d[:, 2]).max())
         out["altitude_gain_m"] = float(-d[:, 2].min())
+        # the paper's timeline (Sect. 5.3.4): "the pitch estimate climbs up to 90° at t = 0.3 s" (then falls as the
+        # nose goes over), "inverted level flight at t = 0.6 s" (our reference's switch to the roll-out),
+        # "rolls into level flight by t = 1 s" (turnaround_time_s)
+        elev = euler_deg(q[i0:i1 + 1])[:, 1]
+        k = int(np.argmax(elev))
+        out["pitch_peak_deg"], out["pitch_peak_time_s"] = float(elev[k]), float(t[i0 + k] - t0)
+        phases = log.get("phase")
+        ro = [i for i in range(i0, i1 + 1) if phases[i] == "roll_out"] if phases is not None else []
+        out["roll_out_start_s"] = float(t[ro[0]] - t0) if ro else math.nan
         # turned around: nose within 15° of the reversed heading and wings within 30° of level, and staying so
         rel = np.abs(wrap_deg(head[i0:i1 + 1] - h0 - 180.0))
         roll = np.abs(euler_deg(q[i0:i1 + 1])[:, 0])
