@@ -59,6 +59,7 @@ class PixhawkStats:
     setpoints_applied: int = 0
     refused_disarmed: int = 0
     refused_not_offboard: int = 0
+    refused_not_forwarded: int = 0  # MAV_FWDEXTSP = 0: dropped, no offboard signal
     rejected_nan: int = 0
     rejected_range: int = 0
     clamped: int = 0

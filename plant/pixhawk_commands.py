@@ -96,6 +96,13 @@ class CommandHandler:
                 vals[i] = 0.0
                 px.stats.clamped += 1
         px.stats.setpoints += 1
+        if px.params.get_int("MAV_FWDEXTSP") != 1:
+            # PX4 <= v1.13 drops the message before anything sees it: no setpoint and no offboard signal, so
+            # OFFBOARD cannot be entered, and in OFFBOARD the stream counts as lost (COM_OF_LOSS_T). The message
+            # still advances lockstep time (return True): the simulation must not stall on it.
+            px.stats.refused_not_forwarded += 1
+            px.statustext("Actuator setpoint ignored: MAV_FWDEXTSP=0", "warning", key="fwd", every_s=5.0)
+            return True
         px.last_setpoint_us = px.now_us
         px.setpoint = vals
         if not px.armed:
@@ -104,9 +111,6 @@ class CommandHandler:
         elif px.mode != (6, 0):
             px.stats.refused_not_offboard += 1
             px.statustext("Actuator setpoint ignored: not OFFBOARD", "info", key="not_offboard", every_s=5.0)
-        elif px.params.get_int("MAV_FWDEXTSP") != 1:
-            px.stats.refused_not_offboard += 1
-            px.statustext("Actuator setpoint ignored: MAV_FWDEXTSP=0", "warning", key="fwd", every_s=5.0)
         else:
             px.stats.setpoints_applied += 1
         return True

@@ -114,7 +114,7 @@ class FakeVehicle:
 
     def __init__(self, io, *, system_id=1, component_id=1, heartbeat_hz=20.0, child_frame_id=12,
                  default_rates=None, behaviour=None, apply_modes=True, landed_state=1, state=None,
-                 refuse_streams=()):
+                 refuse_streams=(), deny_texts=None):
         self.io = io
         self.mav = mavlink.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
         self.mav.robust_parsing = True
@@ -123,6 +123,7 @@ class FakeVehicle:
         self.behaviour = dict(behaviour or {})
         self.apply_modes = apply_modes
         self.refuse_streams = set(refuse_streams)  # message ids whose SET_MESSAGE_INTERVAL is UNSUPPORTED
+        self.deny_texts = dict(deny_texts or {})  # command -> STATUSTEXT sent just after its DENIED ack, as PX4
         self.landed_state = landed_state
         self.state = state or dict(p=(1.0, 2.0, -3.0), v_ned=(0.0, 0.0, 0.0), v_body=(0.0, 0.0, 0.0),
                                    q=(1.0, 0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0))
@@ -213,6 +214,14 @@ class FakeVehicle:
         return None
 
     # ---------------------------------------------------------------- commands
+    def statustext(self, text: str, severity: int, chunk_id: int = 7):
+        """STATUSTEXT as PX4 sends it: in 50-character chunks sharing a non-zero id when it is longer."""
+        data = text.encode()
+        if len(data) <= 50:
+            return self.send(mavlink.MAVLink_statustext_message(severity, data, 0, 0))
+        for seq, i in enumerate(range(0, len(data) + 1, 50)):  # the last chunk is shorter (maybe empty)
+            self.send(mavlink.MAVLink_statustext_message(severity, data[i:i + 50], chunk_id, seq))
+
     def _ack(self, msg, result):
         self.send(mavlink.MAVLink_command_ack_message(msg.command, result, 0, 0, msg.get_srcSystem(),
                                                       msg.get_srcComponent()))
@@ -228,7 +237,10 @@ class FakeVehicle:
         if how == "drop_first" and msg.confirmation == 0:
             return
         if how == "deny":
-            return self._ack(msg, mavlink.MAV_RESULT_DENIED)
+            self._ack(msg, mavlink.MAV_RESULT_DENIED)
+            if msg.command in self.deny_texts:
+                self.statustext(self.deny_texts[msg.command], mavlink.MAV_SEVERITY_CRITICAL)
+            return
         if how == "unsupported":
             return self._ack(msg, mavlink.MAV_RESULT_UNSUPPORTED)
         if how == "in_progress":

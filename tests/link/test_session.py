@@ -146,6 +146,36 @@ def test_command_denied_is_typed():
         assert "MAV_CMD_COMPONENT_ARM_DISARM" in str(err.value)
 
 
+def test_refusal_carries_what_the_vehicle_said_and_long_texts_are_reassembled():
+    reason = "Arming denied: Preflight Fail: Accel Sensor 0 missing, check the calibration and the wiring"
+    assert len(reason) > 50  # two chunks
+    with vehicle_pair(behaviour={400: "deny"}, deny_texts={400: reason}) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        heard = []
+        session.on_statustext = heard.append
+        vehicle.statustext("Takeoff detected", mavlink.MAV_SEVERITY_INFO)
+        assert until(lambda: session.pump(0.01) or heard)
+        with pytest.raises(CommandDenied) as err:
+            session.arm()
+        assert err.value.vehicle_says == (reason,)  # the text after the ack, within the grace window, whole
+        assert f"the vehicle says: {reason}" in str(err.value) and err.value.hint == ""
+        assert [(e.severity_name, e.text) for e in heard] == [("INFO", "Takeoff detected"), ("CRITICAL", reason)]
+        assert [e.text for e in session.vehicle_texts] == ["Takeoff detected", reason]
+        assert session.stats.statustexts_in == 2
+
+
+def test_offboard_refusal_names_what_to_check():
+    with vehicle_pair(behaviour={176: "deny"}) as (session, _):
+        session.connect(timeout_s=5.0)
+        with pytest.raises(CommandDenied) as err:
+            session.set_mode(6)
+        assert "MAV_FWDEXTSP=1" in err.value.hint and "v1.14" in err.value.hint
+        assert err.value.hint in str(err.value)
+        with pytest.raises(CommandDenied) as err:
+            session.set_mode(4, 3)  # Hold refused: no OFFBOARD advice
+        assert err.value.hint == ""
+
+
 def test_silent_vehicle_gives_command_timeout_after_retries():
     with vehicle_pair(behaviour={400: "silent"}) as (session, vehicle):
         session.connect(timeout_s=5.0)

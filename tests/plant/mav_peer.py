@@ -131,6 +131,16 @@ class MavClient:
                 return m
         return None
 
+    def drain(self) -> int:
+        """Read what has arrived (keeping the STATUSTEXTs), so that a busy stream cannot overflow the socket
+        buffer while a test does something else; returns the number of messages read."""
+        n = 0
+        while (m := self.conn.recv_match(blocking=False)) is not None:
+            n += 1
+            if m.get_type() == "STATUSTEXT":
+                self.texts.append(m.text)
+        return n
+
     def saw_text(self, part: str, timeout_s: float = 5.0) -> bool:
         """A STATUSTEXT containing ``part`` arrived (already, or within ``timeout_s``)."""
         if any(part in t for t in self.texts):

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import struct
+import time
 
 import pytest
 from pymavlink.dialects.v20 import common as mavlink
@@ -70,6 +71,40 @@ def test_offboard_refused_until_a_setpoint_stream_runs():
         assert ack.result == M.MAV_RESULT_ACCEPTED
         assert c.recv("HEARTBEAT", cond=lambda m: m.custom_mode == OFFBOARD) is not None
         assert loop.px.mode_name() == "OFFBOARD"
+
+
+def _stream_until(c, loop, done, timeout_s=3.0):
+    """Send setpoints every 20 ms (a live stream, as the offboard process sends it) until ``done()``."""
+    end = time.monotonic() + timeout_s
+    while not done() and time.monotonic() < end:
+        c.actuators([0.3] * 4)
+        time.sleep(0.02)
+        c.drain()
+    return done()
+
+
+def test_without_mav_fwdextsp_setpoints_are_dropped_and_give_no_offboard_signal():
+    """PX4 <= v1.13 with MAV_FWDEXTSP = 0 drops SET_ACTUATOR_CONTROL_TARGET before anything sees it: no OFFBOARD
+    (no setpoint stream), and switched off in OFFBOARD, the stream is lost (failsafe after COM_OF_LOSS_T)."""
+    with vehicle(params={"MAV_FWDEXTSP": 0}) as (c, loop):
+        st, px = loop.px.stats, loop.px
+        assert _stream_until(c, loop, lambda: st.refused_not_forwarded >= 5)
+        assert c.saw_text("MAV_FWDEXTSP=0")
+        ack = c.command(M.MAV_CMD_DO_SET_MODE, M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, 6, 0)
+        assert ack.result == M.MAV_RESULT_TEMPORARILY_REJECTED
+        assert st.setpoints_applied == 0 and px.setpoint is None and px.outputs == [0.0] * 4
+        c.send(M.MAVLink_param_set_message(1, 1, b"MAV_FWDEXTSP", 1, M.MAV_PARAM_TYPE_INT32))
+        assert c.recv("PARAM_VALUE", cond=lambda m: m.param_id == "MAV_FWDEXTSP") is not None
+        assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+        assert _stream_until(c, loop, lambda: px.setpoint is not None)
+        assert c.command(M.MAV_CMD_DO_SET_MODE, M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, 6, 0).result == M.MAV_RESULT_ACCEPTED
+        assert _stream_until(c, loop, lambda: st.setpoints_applied >= 5)
+        assert px.mode_name() == "OFFBOARD" and st.failsafes == 0
+        c.send(M.MAVLink_param_set_message(1, 1, b"MAV_FWDEXTSP", 0, M.MAV_PARAM_TYPE_INT32))
+        assert c.recv("PARAM_VALUE", cond=lambda m: m.param_id == "MAV_FWDEXTSP" and m.param_value == 0) is not None
+        applied = st.setpoints_applied
+        assert _stream_until(c, loop, lambda: px.mode_name() != "OFFBOARD")  # COM_OF_LOSS_T = 1 s later
+        assert st.failsafes == 1 and st.setpoints_applied == applied and c.saw_text("no offboard")
 
 
 def _rate_from_stamps(msgs, attr, scale):

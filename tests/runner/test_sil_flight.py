@@ -183,3 +183,24 @@ def test_plot_writes_three_pngs(flights):
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, name
     _, out_fail = flights["fail"]
     assert not (out_fail / "position.png").exists()  # no --plot, no figures
+
+
+def test_offboard_refused_by_the_vehicle_is_explained_and_nothing_flies(tmp_path):
+    """The SIL plant as a PX4 <= v1.13 without MAV_FWDEXTSP = 1: it drops our actuator messages, so it refuses
+    OFFBOARD ("Switching to Offboard is currently not available"). ``fly`` stops there — exit 1, the vehicle
+    disarmed again on the ground — and the error and the report say what the vehicle said and what to check."""
+    mission = write_mission(tmp_path / "m.toml", initial="ground")
+    out = tmp_path / "out"
+    proc = finish(start_fly(mission, "--log-dir", out, "--plant-set", "MAV_FWDEXTSP=0"))
+    assert proc.returncode == 1, proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert "Switching to Offboard is currently not available" in proc.stderr and "MAV_FWDEXTSP=1" in proc.stderr
+    assert "vehicle critical: Switching to Offboard" in proc.stderr  # printed as the vehicle said it
+    r = read_report(out)
+    assert r["completed"] is False and r["control_steps"] == 0
+    assert "MAV_CMD_DO_SET_MODE" in r["abort_reason"] and "v1.14" in r["abort_reason"]
+    said = [(m["severity"], m["text"]) for m in r["vehicle_messages"]]
+    assert ("CRITICAL", "Switching to Offboard is currently not available") in said
+    assert ("WARNING", "Actuator setpoint ignored: MAV_FWDEXTSP=0") in said
+    plant_log = (out / "plant.log").read_text()
+    assert "Disarmed by command" in plant_log and '"setpoints_applied": 0' in plant_log

@@ -54,12 +54,18 @@ class VehicleTimeout(LinkError, TimeoutError):
 class CommandDenied(LinkError):
     """The vehicle answered a command with a COMMAND_ACK result other than MAV_RESULT_ACCEPTED."""
 
-    def __init__(self, command: int, result: int, progress: int = 0, result_param2: int = 0):
+    def __init__(self, command: int, result: int, progress: int = 0, result_param2: int = 0,
+                 vehicle_says: tuple[str, ...] = (), hint: str = ""):
         self.command = command
         self.result = result
         self.progress = progress
         self.result_param2 = result_param2
-        super().__init__(f"{command_name(command)} ({command}) refused: {result_name(result)} ({result})")
+        self.vehicle_says = tuple(vehicle_says)  # the STATUSTEXTs the vehicle sent while answering (PX4 says why)
+        self.hint = hint
+        text = f"{command_name(command)} ({command}) refused: {result_name(result)} ({result})"
+        if self.vehicle_says:
+            text += "; the vehicle says: " + " | ".join(self.vehicle_says)
+        super().__init__(text + (f". {hint}" if hint else ""))
 
     @property
     def result_name(self) -> str:

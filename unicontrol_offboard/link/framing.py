@@ -44,6 +44,7 @@ class LinkStats:
     foreign_frames: int = 0  # from systems/components other than the locked vehicle
     heartbeats_in: int = 0
     heartbeats_out: int = 0
+    statustexts_in: int = 0
     states: int = 0
     states_superseded: int = 0  # newer state arrived before the caller took the older one
     states_nonfinite: int = 0

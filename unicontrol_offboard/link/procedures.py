@@ -44,6 +44,17 @@ def msg_name(msg_id: int) -> str:
 class Procedures:
     """Mixin of :class:`Session`; relies on its ``pump``, ``_wait_for``, ``send_message``, ``vehicle``."""
 
+    # After a refusal, how long to keep listening for the STATUSTEXT that says why (PX4 sends it on its own
+    # stream, so it can trail the COMMAND_ACK); it goes into the CommandDenied.
+    STATUSTEXT_GRACE_S = 0.05
+    # What to check when a command is refused, by (command, param2): for DO_SET_MODE param2 is PX4's main mode
+    refusal_hints = {
+        (mavlink.MAV_CMD_DO_SET_MODE, px4.MAIN_OFFBOARD): (
+            "PX4 enters OFFBOARD only while it receives a setpoint stream it accepts: SET_ACTUATOR_CONTROL_TARGET "
+            "needs PX4 <= v1.13 with MAV_FWDEXTSP=1 and a passthrough mixer; PX4 v1.14 and later do not take it "
+            "over MAVLink (README, 'Flying real hardware and PX4 SITL')"),
+    }
+
     # ------------------------------------------------------------------ connect
 
     def connect(self, timeout_s: float = 10.0):
@@ -71,6 +82,7 @@ class Procedures:
         v = self.vehicle
         self._acks.pop(command, None)
         self.stats.commands += 1
+        t_sent = time.monotonic()
         for attempt in range(retries + 1):
             if attempt:
                 self.stats.command_retries += 1
@@ -82,7 +94,10 @@ class Procedures:
                 if ack.result == mavlink.MAV_RESULT_ACCEPTED:
                     return ack
                 if ack.result != mavlink.MAV_RESULT_IN_PROGRESS:
-                    raise CommandDenied(command, ack.result, ack.progress, ack.result_param2)
+                    self._wait_for(lambda: False, self.STATUSTEXT_GRACE_S)  # PX4's reason may follow the ack
+                    raise CommandDenied(command, ack.result, ack.progress, ack.result_param2,
+                                        vehicle_says=self.vehicle_texts_since(t_sent),
+                                        hint=self.refusal_hints.get((command, int(p[1]) if p else 0), ""))
                 wait, in_progress = in_progress_timeout_s, True
             if in_progress:
                 raise CommandTimeout(command, attempt + 1, in_progress_timeout_s)

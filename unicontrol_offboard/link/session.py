@@ -25,6 +25,7 @@ Typical use (the runner)::
 
 from __future__ import annotations
 
+import collections
 import contextlib
 import math
 import threading
@@ -49,6 +50,20 @@ from .url import LinkUrl, parse_url
 DEFAULT_SYSTEM_ID = 245  # an offboard computer's own system id (not the vehicle's 1, not a GCS's 255)
 DEFAULT_COMPONENT_ID = mavlink.MAV_COMP_ID_ONBOARD_COMPUTER  # 191
 _MAX_DRAIN_READS = 64
+
+
+@dataclass(frozen=True, slots=True)
+class VehicleText:
+    """A STATUSTEXT from the vehicle: when it arrived (``time.monotonic``), MAV_SEVERITY (0 emergency … 7 debug)."""
+
+    time_s: float
+    severity: int
+    text: str
+
+    @property
+    def severity_name(self) -> str:
+        entry = mavlink.enums["MAV_SEVERITY"].get(self.severity)
+        return entry.name.removeprefix("MAV_SEVERITY_") if entry is not None else str(self.severity)
 
 
 @dataclass(frozen=True, slots=True)
@@ -97,10 +112,13 @@ class Session(Procedures, ActuatorOutput):
         self._last_actuator_s = 0.0
         self._next_heartbeat_s = 0.0  # send the first one at once: a listening peer learns our address
         self._next_flush_s = time.monotonic() + 1.0
-        self._t0 = time.monotonic()
+        self._t0 = self.opened_s = time.monotonic()
         self._offboard_by_us = False
         self._closed = False
         self.close_errors: list[BaseException] = []
+        self.vehicle_texts: collections.deque[VehicleText] = collections.deque(maxlen=100)
+        self.on_statustext: Callable[[VehicleText], None] | None = None  # e.g. print them as they come
+        self._chunks: dict[int, list[str]] = {}
 
     @classmethod
     def open(cls, url: str | LinkUrl, *, transport_options: dict | None = None, **kwargs) -> "Session":
@@ -177,6 +195,9 @@ class Session(Procedures, ActuatorOutput):
         if mid == mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE:
             v.landed_state = msg.landed_state
             return
+        if mid == mavlink.MAVLINK_MSG_ID_STATUSTEXT:
+            self._statustext(msg)
+            return
         if self._monitor is not None and mid in self._monitor:
             t = getattr(msg, "time_usec", None)
             self._monitor[mid].append((t * 1e-6 if t is not None else msg.time_boot_ms * 1e-3, time.monotonic()))
@@ -192,6 +213,27 @@ class Session(Procedures, ActuatorOutput):
         ev = StateEvent(state, arrival_ns, msg.get_type(), self.stats.states,
                         int(round(state.time_s * 1e6)))
         self._pending = self.latest = ev
+
+    def _statustext(self, msg) -> None:
+        """Collect the vehicle's STATUSTEXT (PX4 explains refusals and failsafes there); a long text comes in
+        50-character chunks sharing a non-zero ``id``, the last one shorter (MAVLink 2 extension fields)."""
+        text = msg.text if isinstance(msg.text, str) else bytes(msg.text).decode("utf-8", "replace")
+        text = text.split("\0", 1)[0]
+        chunk_id = getattr(msg, "id", 0) or 0
+        if chunk_id:
+            parts = self._chunks.setdefault(chunk_id, [])
+            parts.append(text)
+            if len(text) >= 50:
+                return  # more to come
+            text = "".join(self._chunks.pop(chunk_id))
+        entry = VehicleText(time.monotonic(), int(msg.severity), text)
+        self.vehicle_texts.append(entry)
+        self.stats.statustexts_in += 1
+        if self.on_statustext is not None:
+            self.on_statustext(entry)
+
+    def vehicle_texts_since(self, t_monotonic: float) -> tuple[str, ...]:
+        return tuple(e.text for e in self.vehicle_texts if e.time_s >= t_monotonic)
 
     def _lock_candidate(self, msg, src_sys: int) -> bool:
         return (msg.get_msgId() == mavlink.MAVLINK_MSG_ID_HEARTBEAT

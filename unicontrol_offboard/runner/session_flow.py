@@ -18,6 +18,8 @@ from .flight import FlightAborted, FlightResult, StatusLine, fly_mission, interr
 from .report import build_report, summary_table, write_report
 from .sil import SilPlant
 
+WARNING = 4  # MAV_SEVERITY_WARNING: vehicle STATUSTEXTs this severe or worse are printed while flying
+
 
 @dataclass
 class FlightSetup:
@@ -142,6 +144,8 @@ def execute(setup: FlightSetup) -> int:
         url = setup.connect or "udpin:127.0.0.1:0"
         link = Session.open(url, tlog=str(out / "flight.tlog"), control_rate_hz=setup.rate_hz,
                             safe_controls=tuple(safe) + (0.0,) * (8 - len(safe)))
+        link.on_statustext = lambda e: (status.event(f"vehicle {e.severity_name.lower()}: {e.text}")
+                                        if e.severity <= WARNING else None)  # PX4's refusals and failsafes
         if setup.connect is None:
             port = link.transport.local_address[1]
             plant = SilPlant(af.name, port, seed=setup.seed, wind=setup.wind, initial=m.sil.initial,
@@ -206,6 +210,9 @@ def execute(setup: FlightSetup) -> int:
             plant.stop()
         log.close()
     arrays = log.arrays()
+    if link is not None:  # everything the vehicle said (STATUSTEXT), seconds from opening the link
+        extra["vehicle_messages"] = [{"t_s": round(e.time_s - link.opened_s, 3), "severity": e.severity_name,
+                                      "text": e.text} for e in link.vehicle_texts]
     extra["outputs"] = {"log": str(out / "flight.csv"), "tlog": str(out / "flight.tlog"),
                         "report": str(out / "report.json"), "plots": []}
     if plant is not None:
