@@ -221,6 +221,8 @@ class Session(Procedures, ActuatorOutput):
         text = text.split("\0", 1)[0]
         chunk_id = getattr(msg, "id", 0) or 0
         if chunk_id:
+            if chunk_id not in self._chunks and len(self._chunks) >= 8:  # a lost last chunk must not pile up
+                del self._chunks[next(iter(self._chunks))]
             parts = self._chunks.setdefault(chunk_id, [])
             parts.append(text)
             if len(text) >= 50:
