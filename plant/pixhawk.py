@@ -19,17 +19,22 @@ malformed ones are counted (:class:`PixhawkStats`) and announced by a rate-limit
 values outside [-1, 1] reject the message (the last good setpoint stays); a motor value in [-1, 0) is
 clamped to 0.
 
-Offboard rules (PX4): switching to OFFBOARD, or arming in OFFBOARD, is refused with
-MAV_RESULT_TEMPORARILY_REJECTED and a STATUSTEXT unless a setpoint arrived within COM_OF_LOSS_T. In
-OFFBOARD and armed, a gap longer than COM_OF_LOSS_T (simulation time, checked every tick) is an
-offboard loss → failsafe, announced by a STATUSTEXT (with the measured gap) and an immediate
-HEARTBEAT in the new mode. The action, COM_OBL_RC_ACT: on the ground always disarm; in the air
-4 Land (default: descend at MPC_LAND_SPEED where the loss happened, disarm COM_DISARM_LAND after
-touchdown), 5 Hold, 6 Terminate (outputs off, cannot re-arm), 7 Disarm; 0-3 fall back to Land.
+Offboard rules (PX4 v1.13, commander's state machine): switching to OFFBOARD, or arming in OFFBOARD, is
+refused with MAV_RESULT_TEMPORARILY_REJECTED and a STATUSTEXT unless a setpoint arrived within
+COM_OF_LOSS_T. OFFBOARD is then the *selected* mode; in it and armed, a gap longer than COM_OF_LOSS_T
+(simulation time, checked every tick) is an offboard loss: the failsafe takes over the *flown* mode,
+announced by a STATUSTEXT (with the measured gap) and an immediate HEARTBEAT in that mode, by COM_OBL_ACT
+(there is no RC): 0 Land (default: descend at MPC_LAND_SPEED where the loss happened), 1 Hold, 2 Return
+(Hold here), 3 Terminate (outputs off, disarmed, cannot re-arm), 4 Lockdown (outputs off, still armed),
+-1 Disabled (the last setpoint stays). As in PX4 the selected mode stays OFFBOARD: when setpoints come
+back, the vehicle flies OFFBOARD again (except after Terminate). Selecting any other mode ends it.
+Auto-disarm (PX4 COM_DISARM_LAND, COM_DISARM_PRFLT), in every mode: landed for COM_DISARM_LAND s after
+having taken off, or not taken off COM_DISARM_PRFLT s after arming.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, fields
 
@@ -41,7 +46,8 @@ from mavcodec import constructor
 from .pixhawk_commands import CommandHandler
 from .pixhawk_airframe import PixhawkAirframe
 from .pixhawk_nav import LandDetector, make_nav
-from .pixhawk_params import OBL_DISARM, OBL_HOLD, OBL_TERMINATE, ParamStore, estimator_config
+from .pixhawk_params import (OBL_DISABLED, OBL_HOLD, OBL_LOCKDOWN, OBL_RETURN, OBL_TERMINATE, ParamStore,
+                             estimator_config)
 
 M = mavlink
 MODES = {"MANUAL": (1, 0), "ALTCTL": (2, 0), "POSCTL": (3, 0), "OFFBOARD": (6, 0), "STABILIZED": (7, 0),
@@ -114,7 +120,11 @@ class SoftwarePixhawk:
         self.armed = in_air
         self.mode = MODES["HOLD"] if in_air else MODES["MANUAL"]
         self.terminated = False
-        self.failsafe = False
+        self.failsafe = False  # an offboard loss flies the mode (COM_OBL_ACT) while OFFBOARD stays selected
+        self.lockdown = False  # COM_OBL_ACT 4: outputs off, still armed
+        self.offboard_selected = False  # PX4's main state OFFBOARD (the flown mode can be a failsafe's)
+        self._taken_off = in_air  # since arming (PX4 _have_taken_off_since_arming)
+        self._armed_at_us = 0
         self.outputs = [0.0] * len(self.output_names)
         self._pad16 = [0.0] * (16 - len(self.output_names))
         self.setpoint: list[float] | None = None
@@ -237,21 +247,29 @@ class SoftwarePixhawk:
         return (self.last_setpoint_us is not None
                 and self.now_us - self.last_setpoint_us <= self.params["COM_OF_LOSS_T"] * 1e6)
 
+    def select_mode(self, name: str) -> None:
+        """A mode the user selects (DO_SET_MODE, NAV_LAND): it replaces OFFBOARD and any failsafe over it."""
+        self.offboard_selected = name == "OFFBOARD"
+        self.failsafe = self.lockdown = False
+        self.set_mode(name)
+
     def set_mode(self, name: str) -> None:
+        """The flown mode (PX4's nav state)."""
         new = MODES[name]
         if new != self.mode:
             self.mode = new
             if name in ("HOLD", "LAND"):
                 self._nav_reset_pending = True
-            self._landed_since_us = None
             self.heartbeat_now()
 
     def set_armed(self, armed: bool, reason: str = "") -> None:
         if armed == self.armed:
             return
         self.armed = armed
-        if not armed:
-            self.failsafe = False
+        if armed:
+            self._taken_off, self._armed_at_us, self._landed_since_us = False, self.now_us, None
+        else:
+            self.failsafe = self.lockdown = False
         self.statustext(("Armed" if armed else "Disarmed") + (f" by {reason}" if reason else ""))
         self.heartbeat_now()
 
@@ -274,10 +292,15 @@ class SoftwarePixhawk:
         now = self.now_us
         dt = max(1e-6, (now - self._last_tick_us) * 1e-6) if self._last_tick_us else 1e-3
         self._last_tick_us = now
-        if self.armed and self.mode == MODES["OFFBOARD"] and self.last_setpoint_us is not None:
-            gap = (now - self.last_setpoint_us) * 1e-6
-            if gap > self.params["COM_OF_LOSS_T"]:
-                self._offboard_lost(gap)
+        if self.armed and self.offboard_selected and not self.terminated:
+            if not self.failsafe:
+                gap = (now - self.last_setpoint_us) * 1e-6 if self.last_setpoint_us is not None else math.inf
+                if gap > self.params["COM_OF_LOSS_T"] and self.params.get_int("COM_OBL_ACT") != OBL_DISABLED:
+                    self._offboard_lost(gap)
+            elif self.setpoint_stream_ok():  # setpoints again: OFFBOARD is still the selected mode (PX4)
+                self.failsafe = self.lockdown = False
+                self.statustext("Failsafe mode deactivated")
+                self.set_mode("OFFBOARD")
         est = None
         if now >= self._next_land_check_us:  # land detector at 50 Hz
             self._next_land_check_us = now + 20_000
@@ -292,7 +315,7 @@ class SoftwarePixhawk:
 
     def _compute_outputs(self, est, dt: float) -> list[float]:
         zero = [0.0] * len(self.output_names)
-        if not self.armed or self.terminated:
+        if not self.armed or self.terminated or self.lockdown:
             return zero
         if self.mode == MODES["OFFBOARD"]:
             return list(self.setpoint) if self.setpoint is not None else zero
@@ -310,37 +333,48 @@ class SoftwarePixhawk:
         return zero  # MANUAL & co. without RC: motors idle
 
     def _auto_disarm(self, now: int) -> None:
-        if not (self.armed and self.mode == MODES["LAND"] and self.landed):
+        """PX4's auto-disarm, in every mode: landed COM_DISARM_LAND s after having taken off, or still not
+        taken off COM_DISARM_PRFLT s after arming (a value <= 0 disables either)."""
+        if not self.armed:
             self._landed_since_us = None
             return
-        delay = self.params["COM_DISARM_LAND"]
-        if delay < 0:
+        if not self.landed:
+            self._taken_off, self._landed_since_us = True, None
             return
-        if self._landed_since_us is None:
-            self._landed_since_us = now
-        if now - self._landed_since_us >= delay * 1e6:
-            self.statustext("Landing detected")
-            self.set_armed(False, "auto disarm on land")
+        if self._taken_off:
+            delay = self.params["COM_DISARM_LAND"]
+            if delay <= 0:
+                return
+            if self._landed_since_us is None:
+                self._landed_since_us = now
+            if now - self._landed_since_us >= delay * 1e6:
+                self.statustext("Landing detected")
+                self.set_armed(False, "auto disarm on land")
+            return
+        delay = self.params["COM_DISARM_PRFLT"]
+        if delay > 0 and now - self._armed_at_us >= delay * 1e6:
+            self.statustext(f"No takeoff within {delay:g} s of arming")
+            self.set_armed(False, "auto preflight disarming")
 
     def _offboard_lost(self, gap_s: float) -> None:
+        """The offboard-loss failsafe (COM_OBL_ACT, PX4 without RC): it takes over the flown mode while OFFBOARD
+        stays selected; the tick hands back to OFFBOARD when setpoints return."""
         self.stats.failsafes += 1
         self.stats.last_offboard_gap_s = gap_s
         self.failsafe = True
-        act = self.params.get_int("COM_OBL_RC_ACT")
-        if self.landed or act == OBL_DISARM:
-            self.statustext(f"Failsafe: no offboard (gap {gap_s:.3f}s), Disarm", "critical")
-            self.set_mode("HOLD")
-            self.set_armed(False, "failsafe")
-        elif act == OBL_TERMINATE:
-            self.statustext(f"Failsafe: no offboard (gap {gap_s:.3f}s), Terminate", "critical")
+        act = self.params.get_int("COM_OBL_ACT")
+        what = {OBL_HOLD: "Hold", OBL_RETURN: "Hold", OBL_TERMINATE: "Terminate", OBL_LOCKDOWN: "Lockdown"}.get(act, "Land")
+        self.statustext(f"Failsafe: no offboard (gap {gap_s:.3f}s), {what}", "critical")
+        if act == OBL_TERMINATE:
             self.terminated = True
             self.set_mode("HOLD")
             self.set_armed(False, "flight termination")
-        elif act == OBL_HOLD:
-            self.statustext(f"Failsafe: no offboard (gap {gap_s:.3f}s), Hold", "critical")
+        elif act == OBL_LOCKDOWN:
+            self.lockdown = True
+            self.heartbeat_now()
+        elif what == "Hold":
             self.set_mode("HOLD")
         else:
-            self.statustext(f"Failsafe: no offboard (gap {gap_s:.3f}s), Land", "critical")
             self.set_mode("LAND")
 
     # --------------------------------------------------------- vehicle side

@@ -4,9 +4,12 @@ Every COMMAND_LONG / COMMAND_INT addressed to us gets exactly one COMMAND_ACK on
 from. Supported: COMPONENT_ARM_DISARM (400; disarm in the air needs param2 = 21196, as PX4),
 DO_SET_MODE (176; PX4 custom modes, OFFBOARD = main 6), SET_MESSAGE_INTERVAL (511),
 GET_MESSAGE_INTERVAL (510), REQUEST_MESSAGE (512), REQUEST_AUTOPILOT_CAPABILITIES (520), NAV_LAND (21),
-DO_FLIGHTTERMINATION (185). Anything else: MAV_RESULT_UNSUPPORTED, counted. Messages whose
-target_system is neither ours nor 0 (or whose target_component is neither 1 nor 0) are dropped and
-counted (``wrong_target``).
+DO_FLIGHTTERMINATION (185). Anything else: MAV_RESULT_UNSUPPORTED, counted. As PX4 v1.13 answers: a
+refused arming or disarming is TEMPORARILY_REJECTED; SET_MESSAGE_INTERVAL for HEARTBEAT or a message we do not
+stream is FAILED; a command that does not name our system and component (or all components; broadcast only for
+REQUEST_AUTOPILOT_CAPABILITIES / REQUEST_PROTOCOL_VERSION) is acked FAILED and counted (``wrong_target``). Other
+messages whose target_system is neither ours nor 0 (or target_component neither 1 nor 0) are dropped and
+counted.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ TEMP_REJECTED, FAILED = M.MAV_RESULT_TEMPORARILY_REJECTED, M.MAV_RESULT_FAILED
 SETPOINT_MSGS = {M.MAVLINK_MSG_ID_SET_POSITION_TARGET_LOCAL_NED, M.MAVLINK_MSG_ID_SET_POSITION_TARGET_GLOBAL_INT,
                  M.MAVLINK_MSG_ID_SET_ATTITUDE_TARGET}
 _INF = (math.inf, -math.inf)
+BROADCAST_COMMANDS = {M.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES, M.MAV_CMD_REQUEST_PROTOCOL_VERSION}
 IGNORED = {M.MAVLINK_MSG_ID_HEARTBEAT, M.MAVLINK_MSG_ID_COMMAND_ACK, M.MAVLINK_MSG_ID_SYSTEM_TIME,
            M.MAVLINK_MSG_ID_STATUSTEXT, M.MAVLINK_MSG_ID_PING}
 
@@ -37,6 +41,13 @@ class CommandHandler:
     # ------------------------------------------------------------ dispatch
     def handle(self, msg, link) -> bool:
         px, mid = self.px, msg.get_msgId()
+        if mid in (M.MAVLINK_MSG_ID_COMMAND_LONG, M.MAVLINK_MSG_ID_COMMAND_INT) and not self._command_for_us(msg):
+            # PX4 (mavlink_receiver evaluate_target_ok): a command must name our system and our component (or
+            # all components); broadcast only for the capability/version requests. Otherwise: ack FAILED.
+            px.stats.wrong_target += 1
+            link.send(M.MAVLink_command_ack_message(msg.command, FAILED, 0, 0, msg.get_srcSystem(),
+                                                    msg.get_srcComponent()))
+            return False
         ts = getattr(msg, "target_system", None)
         if ts is not None and ts not in (0, px.sysid):
             px.stats.wrong_target += 1
@@ -77,6 +88,8 @@ class CommandHandler:
     # ---------------------------------------------------------- setpoints
     def actuator_target(self, msg) -> bool:
         px = self.px
+        if msg.group_mlx != 0 and px.params.get_int("MAV_FWDEXTSP") == 1:
+            px.last_setpoint_us = px.now_us  # PX4 publishes the offboard signal before it looks at the group
         if msg.group_mlx != 0:
             px.stats.bad_group += 1
             px.statustext(f"Actuator group {msg.group_mlx} unsupported (0 only)", "warning", key="group")
@@ -115,6 +128,12 @@ class CommandHandler:
             px.stats.setpoints_applied += 1
         return True
 
+    def _command_for_us(self, msg) -> bool:
+        px = self.px
+        if msg.command in BROADCAST_COMMANDS:
+            return msg.target_system in (0, px.sysid)
+        return msg.target_system == px.sysid and msg.target_component in (px.compid, M.MAV_COMP_ID_ALL)
+
     # ----------------------------------------------------------- commands
     def command(self, cmd: int, p, msg, link) -> None:
         px = self.px
@@ -141,12 +160,14 @@ class CommandHandler:
 
     def arm_disarm(self, p, link):
         px = self.px
-        if p[0] > 0.5:
+        if round(p[0]) not in (0, 1):
+            return UNSUPPORTED  # (PX4 leaves such a command unanswered; an answer is kinder and still a refusal)
+        if round(p[0]) == 1:
             if px.armed:
                 return ACCEPTED
             if px.terminated:
                 px.statustext("Arming denied: flight terminated", "critical")
-                return DENIED
+                return TEMP_REJECTED
             if px.estimator.estimate(px.now_us) is None:
                 px.statustext("Arming denied: no estimate yet", "warning")
                 return TEMP_REJECTED
@@ -155,17 +176,17 @@ class CommandHandler:
                 return TEMP_REJECTED
             if px.mode == (4, 6):
                 px.statustext("Arming denied: Land mode", "warning")
-                return DENIED
+                return TEMP_REJECTED
             if px.mode == (4, 3):
                 px._nav_reset_pending = True
-            px.failsafe = False
+            px.failsafe = px.lockdown = False
             px.set_armed(True, "command")
             return ACCEPTED
         if not px.armed:
             return ACCEPTED
-        if not px.landed and int(p[1]) != FORCE_MAGIC:
+        if not px.landed and round(p[1]) != FORCE_MAGIC:
             px.statustext("Disarming denied: not landed", "warning")
-            return DENIED
+            return TEMP_REJECTED
         px.set_armed(False, "command")
         return ACCEPTED
 
@@ -181,17 +202,16 @@ class CommandHandler:
             if not px.setpoint_stream_ok():
                 px.statustext("Switching to Offboard is currently not available", "critical")
                 return TEMP_REJECTED
-            px.failsafe = False
-            px.set_mode("OFFBOARD")
+            px.select_mode("OFFBOARD")
             return ACCEPTED
         if main == 4 and sub in (3, 6):
-            px.set_mode("HOLD" if sub == 3 else "LAND")
+            px.select_mode("HOLD" if sub == 3 else "LAND")
             return ACCEPTED
         if main in (1, 2, 3, 7):
             if px.armed:
                 px.statustext("Mode needs RC: not available in flight", "warning")
                 return TEMP_REJECTED
-            px.set_mode({1: "MANUAL", 2: "ALTCTL", 3: "POSCTL", 7: "STABILIZED"}[main])
+            px.select_mode({1: "MANUAL", 2: "ALTCTL", 3: "POSCTL", 7: "STABILIZED"}[main])
             return ACCEPTED
         px.statustext(f"Mode {main}/{sub} not supported", "warning")
         return DENIED
@@ -199,8 +219,10 @@ class CommandHandler:
     def set_interval(self, p, link):
         px = self.px
         name = self._link_name(link)
+        if int(p[0]) == M.MAVLINK_MSG_ID_HEARTBEAT:
+            return FAILED  # PX4: the heartbeat's rate is not the user's to change
         ok = name is not None and px.stream_sets[name].set_interval(int(p[0]), p[1], px.now_us)
-        return ACCEPTED if ok else DENIED
+        return ACCEPTED if ok else FAILED
 
     def get_interval(self, p, link):
         px, name = self.px, self._link_name(link)

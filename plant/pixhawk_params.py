@@ -17,9 +17,11 @@ from pymavlink.dialects.v20 import common as mavlink
 INT32 = mavlink.MAV_PARAM_TYPE_INT32
 REAL32 = mavlink.MAV_PARAM_TYPE_REAL32
 
-# COM_OBL_RC_ACT values (PX4 v1.13+ meaning). We fly 4, 5, 6, 7; 0-3 need an onboard position
-# controller or RC we do not have, so they fall back to Land, as PX4 does when a mode is unavailable.
-OBL_POSITION, OBL_ALTITUDE, OBL_MANUAL, OBL_RETURN, OBL_LAND, OBL_HOLD, OBL_TERMINATE, OBL_DISARM = range(8)
+# COM_OBL_ACT, the offboard-loss action without RC (PX4 v1.13 commander_params.c): -1 Disabled, 0 Land,
+# 1 Hold, 2 Return, 3 Terminate, 4 Lockdown. An offboard-only setup has no RC, so this is the one PX4 uses
+# (COM_OBL_RC_ACT, with RC, is kept with PX4's values and default but never applies here). Return needs a
+# return-to-launch we do not fly: PX4's own fallback order (Return → Hold → Land) makes it Hold.
+OBL_DISABLED, OBL_LAND, OBL_HOLD, OBL_RETURN, OBL_TERMINATE, OBL_LOCKDOWN = -1, 0, 1, 2, 3, 4
 
 
 @dataclass(frozen=True)
@@ -34,9 +36,13 @@ class ParamDef:
 
 PARAMS: tuple[ParamDef, ...] = (
     ParamDef("COM_OF_LOSS_T", REAL32, 1.0, 0.05, 60.0, "Offboard loss timeout [s] (PX4 default 1.0)"),
-    ParamDef("COM_OBL_RC_ACT", INT32, OBL_LAND, 0, 7,
-             "Offboard loss action: 4 Land (default here), 5 Hold, 6 Terminate, 7 Disarm; 0-3 -> Land"),
-    ParamDef("COM_DISARM_LAND", REAL32, 2.0, -1.0, 20.0, "Disarm this long after landing [s], -1 never"),
+    ParamDef("COM_OBL_ACT", INT32, OBL_LAND, -1, 4,
+             "Offboard loss action (no RC): -1 Disabled, 0 Land, 1 Hold, 2 Return (Hold here), 3 Terminate, 4 Lockdown"),
+    ParamDef("COM_OBL_RC_ACT", INT32, 0, -1, 7,
+             "Offboard loss action with RC (PX4 values; no RC here, so never used)"),
+    ParamDef("COM_DISARM_LAND", REAL32, 2.0, -1.0, 20.0, "Disarm this long after landing [s]; <= 0 never"),
+    ParamDef("COM_DISARM_PRFLT", REAL32, 10.0, -1.0, 60.0,
+             "Disarm this long after arming if not taken off [s]; <= 0 never"),
     ParamDef("MPC_LAND_SPEED", REAL32, 0.7, 0.2, 3.0, "Land-mode descent rate [m/s] (PX4 default 0.7)"),
     ParamDef("MAV_SYS_ID", INT32, 1, 1, 250, "MAVLink system id (read at start)"),
     ParamDef("MAV_TYPE", INT32, 2, 0, 50, "MAV_TYPE from the airframe (read only)"),

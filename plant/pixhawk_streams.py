@@ -7,8 +7,9 @@ Each link has its own intervals (PX4: per MAVLink instance), set with MAV_CMD_SE
 the offboard link and NORMAL mode for the ground-station link (../shared/PX4-NOTES.md).
 
 ODOMETRY: ``frame_id`` MAV_FRAME_LOCAL_NED (position NED from the local origin, q_nb body FRD->NED);
-``child_frame_id`` MAV_FRAME_BODY_FRD with the velocity in body FRD (PX4 ≥ 1.14 behaviour), or
-MAV_FRAME_LOCAL_NED with the velocity in NED when the parameter MAV_ODOM_VFRAME = 1. Rates are body
+``child_frame_id`` MAV_FRAME_BODY_FRD with the velocity in body FRD (PX4 ≤ v1.13, which always sends it so),
+or MAV_FRAME_LOCAL_NED with the velocity in NED when the parameter MAV_ODOM_VFRAME = 1 (what PX4 ≥ v1.14 can
+send). Rates are body
 FRD. ``time_usec`` is the time of the truth sample the estimate stands for (PX4's timestamp_sample).
 Covariances carry the estimator's configured variances on their diagonals.
 """

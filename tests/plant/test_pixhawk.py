@@ -48,7 +48,15 @@ def test_every_command_is_acked_unknown_ones_unsupported_long_and_int():
             av = c.recv("AUTOPILOT_VERSION")
             assert av.capabilities & M.MAV_PROTOCOL_CAPABILITY_MAVLINK2
             assert av.capabilities & M.MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE
-        assert c.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, 60000, 1000).result == M.MAV_RESULT_DENIED
+        # PX4 v1.13: a message it does not stream, or HEARTBEAT, is FAILED
+        assert c.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, 60000, 1000).result == M.MAV_RESULT_FAILED
+        assert c.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_HEARTBEAT, 1e5).result == M.MAV_RESULT_FAILED
+        # a command for another system, or broadcast, is answered FAILED (and not executed)
+        assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1, target=(42, 1)).result == M.MAV_RESULT_FAILED
+        assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1, target=(0, 0)).result == M.MAV_RESULT_FAILED
+        assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1, target=(1, 99)).result == M.MAV_RESULT_FAILED
+        assert not loop.px.armed and loop.px.stats.wrong_target == 3
+        assert c.command(M.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES, 1, target=(0, 0)).result == M.MAV_RESULT_ACCEPTED
         assert c.command(M.MAV_CMD_DO_SET_MODE, 0, 6).result == M.MAV_RESULT_DENIED  # no custom-mode flag
         assert c.command(M.MAV_CMD_REQUEST_MESSAGE, M.MAVLINK_MSG_ID_HOME_POSITION).result == M.MAV_RESULT_ACCEPTED
         home = c.recv("HOME_POSITION")
@@ -165,17 +173,20 @@ def test_parameter_protocol_list_read_set_bytewise_and_bad_values():
             if len(seen) == m.param_count:
                 break
         names = set(seen)
-        assert {"COM_OF_LOSS_T", "COM_OBL_RC_ACT", "EST_DELAY", "EST_POS_NE_SD", "SIM_SENS_NOISE"} <= names
+        assert {"COM_OF_LOSS_T", "COM_OBL_ACT", "COM_DISARM_PRFLT", "EST_DELAY", "EST_POS_NE_SD",
+                "SIM_SENS_NOISE"} <= names
         assert len(seen) == next(iter(seen.values())).param_count
         assert seen["COM_OF_LOSS_T"].param_value == pytest.approx(1.0)
-        assert _f2i(seen["COM_OBL_RC_ACT"].param_value) == 4  # INT32 bytewise, as PX4
+        assert seen["COM_DISARM_PRFLT"].param_value == pytest.approx(10.0)  # PX4 v1.13's defaults
+        assert _f2i(seen["COM_OBL_ACT"].param_value) == 0  # Land
+        assert _f2i(seen["MAV_TYPE"].param_value) == M.MAV_TYPE_QUADROTOR  # INT32 bytewise, as PX4
         c.send(M.MAVLink_param_request_read_message(1, 1, b"COM_OF_LOSS_T", -1))
         assert _param(c, "COM_OF_LOSS_T").param_value == pytest.approx(1.0)
         c.send(M.MAVLink_param_set_message(1, 1, b"COM_OF_LOSS_T", 0.5, M.MAV_PARAM_TYPE_REAL32))
         assert _param(c, "COM_OF_LOSS_T").param_value == pytest.approx(0.5)
-        c.send(M.MAVLink_param_set_message(1, 1, b"COM_OBL_RC_ACT", _i2f(5), M.MAV_PARAM_TYPE_INT32))
-        assert _f2i(_param(c, "COM_OBL_RC_ACT").param_value) == 5
-        assert loop.px.params.get_int("COM_OBL_RC_ACT") == 5
+        c.send(M.MAVLink_param_set_message(1, 1, b"COM_OBL_ACT", _i2f(1), M.MAV_PARAM_TYPE_INT32))
+        assert _f2i(_param(c, "COM_OBL_ACT").param_value) == 1
+        assert loop.px.params.get_int("COM_OBL_ACT") == 1
         c.send(M.MAVLink_param_set_message(1, 1, b"COM_OF_LOSS_T", -3.0, M.MAV_PARAM_TYPE_REAL32))
         assert _param(c, "COM_OF_LOSS_T").param_value == pytest.approx(0.5)  # refused: old value back
         c.send(M.MAVLink_param_set_message(1, 1, b"COM_OF_LOSS_T", float("nan"), M.MAV_PARAM_TYPE_REAL32))

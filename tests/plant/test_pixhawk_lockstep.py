@@ -96,7 +96,12 @@ def test_offboard_loss_in_lockstep_falls_back_to_real_time_and_fails_safe_within
         assert 1.0 < loop.px.stats.last_offboard_gap_s <= 1.1
         assert c.recv("HEARTBEAT", 5.0, cond=lambda h: h.custom_mode == LAND) is not None
         assert loop.fallbacks >= 1 and any("real time" in line for line in logs)
-        # the Pixhawk now lands by itself; actuator messages (ignored in LAND) only drive the clock
+        assert loop.px.offboard_selected  # PX4: the failsafe flies Land; OFFBOARD stays the selected mode
+        # the Pixhawk now lands by itself. To drive the clock without feeding the offboard signal, the
+        # actuator messages are no longer forwarded (MAV_FWDEXTSP = 0: dropped, but they still advance
+        # lockstep time); forwarded again, they would hand the vehicle back to OFFBOARD (next test)
+        c.send(M.MAVLink_param_set_message(1, 1, b"MAV_FWDEXTSP", 0, M.MAV_PARAM_TYPE_INT32))
+        assert c.recv("PARAM_VALUE", 5.0, cond=lambda m: m.param_id == "MAV_FWDEXTSP") is not None
         alt = []
         for k in range(4000):
             od = _tick(c, [0.0] * 4)
@@ -105,7 +110,7 @@ def test_offboard_loss_in_lockstep_falls_back_to_real_time_and_fails_safe_within
                 break
         assert not loop.px.armed, f"landed and disarmed (COM_DISARM_LAND); altitudes {alt[::200]}"
         assert max(alt) > 1.0 and alt[-1] < 0.8
-        assert loop.px.stats.refused_not_offboard > 0
+        assert loop.px.stats.refused_not_forwarded > 0 and loop.px.stats.failsafes == 1
 
 
 def _scripted_run():
