@@ -25,7 +25,7 @@ def _commands():
     import importlib
 
     mods = []
-    for name in ("check_gains", "allocate", "missions", "fly", "sweep", "plot"):
+    for name in ("check_gains", "allocate", "px4_mixer", "missions", "fly", "sweep", "plot"):
         try:
             mods.append(importlib.import_module(f"{__name__}.{name}"))
         except ModuleNotFoundError as exc:

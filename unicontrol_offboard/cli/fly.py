@@ -61,6 +61,7 @@ def load_with_gains(name: str, gains: list[str], sil: bool = False):
     """The mission named on the command line, with its ``--gain`` overrides applied (UsageError if either is bad,
     or, with ``sil``, if the embedded SIL has no plant model of the mission's airframe)."""
     from . import UsageError
+    from ..link.actuators import N_CONTROLS
     from ..runner.sil import sil_airframes
 
     try:
@@ -71,6 +72,10 @@ def load_with_gains(name: str, gains: list[str], sil: bool = False):
         raise UsageError(str(exc)) from None
     except GainOverrideError as exc:
         raise UsageError(f"--gain {exc}") from None
+    if len(airframe.outputs) > N_CONTROLS:
+        raise UsageError(f"{mission.path}: mission.airframe: the {airframe.name!r} has {len(airframe.outputs)} "
+                         f"outputs, but SET_ACTUATOR_CONTROL_TARGET carries {N_CONTROLS} (one control group; "
+                         "sending several groups is not supported)")
     if sil and airframe.name not in sil_airframes():
         raise UsageError(f"{mission.path}: mission.airframe: the embedded SIL has no plant model of the "
                          f"{airframe.name!r} (it has: {', '.join(sil_airframes())}); fly it against a vehicle "
