@@ -5,7 +5,8 @@ loopback UDP socket, pymavlink only, never importing ``unicontrol_offboard``). F
 seconds after the vehicle entered OFFBOARD (main mode 6):
 
 * ``"gap"`` — ODOMETRY stops (HEARTBEATs and command answers go on): a state stream gap;
-* ``"nan"`` — ODOMETRY carries NaN in the position and the quaternion.
+* ``"nan"`` — ODOMETRY carries NaN in the position and the quaternion;
+* ``"mode"`` — the vehicle leaves OFFBOARD by itself for POSCTL, as when a pilot takes over with the RC.
 
 The vehicle hovers at ``p = (0, 0, -5)`` with the identity attitude and reports IN_AIR (so the runner does
 not disarm it when it leaves offboard).
@@ -20,7 +21,7 @@ from pymavlink.dialects.v20 import common as mavlink
 
 from ..link.fake_vehicle import NAN21, FakeVehicle, UdpIO
 
-MAIN_OFFBOARD, MAIN_AUTO, SUB_AUTO_LOITER = 6, 4, 3
+MAIN_OFFBOARD, MAIN_AUTO, SUB_AUTO_LOITER, MAIN_POSCTL = 6, 4, 3, 3
 HOVER_STATE = dict(p=(0.0, 0.0, -5.0), v_ned=(0.0, 0.0, 0.0), v_body=(0.0, 0.0, 0.0), q=(1.0, 0.0, 0.0, 0.0),
                    omega=(0.0, 0.0, 0.0))
 
@@ -30,7 +31,7 @@ class FaultyVehicle(FakeVehicle):
         kwargs.setdefault("landed_state", mavlink.MAV_LANDED_STATE_IN_AIR)
         kwargs.setdefault("state", dict(HOVER_STATE))
         super().__init__(UdpIO(None), **kwargs)  # peer None: answer whoever writes first (the offboard side)
-        if fault not in (None, "gap", "nan"):
+        if fault not in (None, "gap", "nan", "mode"):
             raise ValueError(fault)
         self.fault = fault
         self.fault_after_s = fault_after_s
@@ -61,10 +62,12 @@ class FaultyVehicle(FakeVehicle):
         if self.fault_since is None:
             self.fault_since = now
             self.actuator_msgs_at_fault = len(self.actuator_controls())
+            if self.fault == "mode":
+                self.custom_mode = MAIN_POSCTL << 16  # the next HEARTBEAT (20 Hz) says so
         return True
 
     def _stream(self, mid):
-        if mid == mavlink.MAVLINK_MSG_ID_ODOMETRY and self._fault_active():
+        if mid == mavlink.MAVLINK_MSG_ID_ODOMETRY and self._fault_active() and self.fault != "mode":
             if self.fault == "gap":
                 return None
             nan = math.nan

@@ -67,6 +67,24 @@ def test_state_stream_gap_aborts_and_flushes_the_logs(vehicle, tmp_path):
     assert vehicle.mode_commands()[-1] == (4, 3)  # and left offboard
 
 
+@pytest.mark.parametrize("vehicle", [dict(fault="mode", fault_after_s=0.5)], indirect=True)
+def test_vehicle_leaving_offboard_stops_the_commands_at_once(vehicle, tmp_path):
+    """A pilot's takeover (the vehicle's HEARTBEAT leaves OFFBOARD by itself): the runner stops commanding —
+    it neither fights the pilot nor, on PX4, hands the vehicle back to OFFBOARD — and says why, exit 1."""
+    mission, out, args = fly_against(vehicle, tmp_path, "--yes")
+    proc = run_fly(mission, *args)
+    assert proc.returncode == 1, proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert vehicle.fault_since is not None, "the vehicle never left offboard"
+    r = read_report(out)
+    assert r["completed"] is False and r["abort_reason"] == "the vehicle left OFFBOARD: now POSCTL"
+    assert r["sim_time_s"] < LONG_S / 2
+    assert_logs_readable(out, min_rows=50)
+    # one heartbeat period (50 ms) of states at 100 Hz at most, and no mode command: the pilot has it now
+    assert len(vehicle.actuator_controls()) - vehicle.actuator_msgs_at_fault <= 8
+    assert vehicle.mode_commands()[-1] == (6, 0) and vehicle.main_mode == 3
+
+
 @pytest.mark.parametrize("vehicle", [dict(fault="nan", fault_after_s=0.5)], indirect=True)
 def test_nan_state_sends_the_safe_output_and_aborts(vehicle, tmp_path):
     mission, out, args = fly_against(vehicle, tmp_path, "--yes")
