@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 import select
 import socket
+import math
 import threading
 import time
 
@@ -114,7 +115,7 @@ class FakeVehicle:
 
     def __init__(self, io, *, system_id=1, component_id=1, heartbeat_hz=20.0, child_frame_id=12,
                  default_rates=None, behaviour=None, apply_modes=True, landed_state=1, state=None,
-                 refuse_streams=(), deny_texts=None):
+                 refuse_streams=(), deny_texts=None, max_rates=None, deny_modes=()):
         self.io = io
         self.mav = mavlink.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
         self.mav.robust_parsing = True
@@ -124,6 +125,8 @@ class FakeVehicle:
         self.apply_modes = apply_modes
         self.refuse_streams = set(refuse_streams)  # message ids whose SET_MESSAGE_INTERVAL is UNSUPPORTED
         self.deny_texts = dict(deny_texts or {})  # command -> STATUSTEXT sent just after its DENIED ack, as PX4
+        self.deny_modes = set(deny_modes)  # (main, sub) modes DO_SET_MODE is DENIED for (PX4: Hold without GPS)
+        self.max_rates = dict(max_rates or {})  # message id -> the most it streams (PX4's EKF2: odometry <= 100 Hz)
         self.landed_state = landed_state
         self.state = state or dict(p=(1.0, 2.0, -3.0), v_ned=(0.0, 0.0, 0.0), v_body=(0.0, 0.0, 0.0),
                                    q=(1.0, 0.0, 0.0, 0.0), omega=(0.0, 0.0, 0.0))
@@ -236,6 +239,8 @@ class FakeVehicle:
             return self._ack(msg, mavlink.MAV_RESULT_UNSUPPORTED)
         if how == "drop_first" and msg.confirmation == 0:
             return
+        if msg.command == mavlink.MAV_CMD_DO_SET_MODE and (int(msg.param2), int(msg.param3)) in self.deny_modes:
+            how = "deny"
         if how == "deny":
             self._ack(msg, mavlink.MAV_RESULT_DENIED)
             if msg.command in self.deny_texts:
@@ -262,7 +267,7 @@ class FakeVehicle:
                 else:
                     self.intervals.pop(mid, None)
             else:
-                self.intervals[mid] = interval_us * 1e-6
+                self.intervals[mid] = max(interval_us * 1e-6, 1.0 / self.max_rates.get(mid, math.inf))
         elif c == mavlink.MAV_CMD_COMPONENT_ARM_DISARM:
             self.armed = msg.param1 == 1.0
         elif c == mavlink.MAV_CMD_DO_SET_MODE and self.apply_modes:

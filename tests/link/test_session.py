@@ -45,6 +45,23 @@ def test_connect_locks_and_sends_our_heartbeat(connected):
     assert (hb.get_srcSystem(), hb.get_srcComponent()) == (245, mavlink.MAV_COMP_ID_ONBOARD_COMPUTER)
 
 
+def test_locks_onto_the_autopilot_component_not_a_camera_of_the_same_system():
+    session = Session.open("udp://127.0.0.1:0")
+    port = session.transport.local_address[1]
+    cam = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)  # system 1's camera, autopilot field filled in
+    cam_mav = mavlink.MAVLink(None, 1, mavlink.MAV_COMP_ID_CAMERA)
+    cam.sendto(mavlink.MAVLink_heartbeat_message(mavlink.MAV_TYPE_CAMERA, mavlink.MAV_AUTOPILOT_GENERIC, 0, 0, 4, 3)
+               .pack(cam_mav), ("127.0.0.1", port))
+    with pytest.raises(VehicleTimeout):
+        session.connect(timeout_s=0.3)
+    assert session.stats.foreign_frames == 1 and session.vehicle.system_id is None
+    session.close()
+    cam.close()
+    with vehicle_pair() as (session, vehicle):  # the autopilot (component 1) is taken at once
+        session.connect(timeout_s=5.0)
+        assert (session.vehicle.system_id, session.vehicle.component_id) == (1, 1)
+
+
 def test_heartbeat_timeout_names_the_url():
     session = Session.open("udp://127.0.0.1:0")
     port = session.transport.local_address[1]
@@ -76,24 +93,34 @@ def test_other_systems_are_ignored():
         assert session.vehicle.system_id == 1
 
 
-def test_request_streams_measures_rates(connected):
+def test_request_streams_frees_the_link_first_then_asks_for_odometry_alone(connected):
     session, vehicle = connected
     report = session.request_streams(TEST_RATE_HZ, check_s=0.4)
     assert vehicle.intervals[ODOMETRY] == pytest.approx(0.01)
     assert vehicle.intervals[mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE] == pytest.approx(0.5)
-    for name in ("ODOMETRY", "ATTITUDE_QUATERNION", "LOCAL_POSITION_NED"):
-        assert report["streams"][name]["count"] >= 3
-        assert report["streams"][name]["rate_hz"] > 0.5 * TEST_RATE_HZ
+    assert report["streams"]["ODOMETRY"]["count"] >= 3
+    assert report["streams"]["ODOMETRY"]["rate_hz"] > 0.5 * TEST_RATE_HZ
     assert report["driver"] == "odometry" and session.state_driver == "odometry"
-    # ODOMETRY drives: the other two state streams and the streams the session never reads are stopped
-    unused = ["ATTITUDE_QUATERNION", "LOCAL_POSITION_NED", "ATTITUDE", "HIGHRES_IMU", "GLOBAL_POSITION_INT",
-              "VFR_HUD"]
-    assert report["trimmed"] == unused
+    # the streams the session never reads are stopped before anything is asked for or measured (on a serial
+    # link PX4 slows every stream when the asked-for ones do not fit); ATTITUDE_QUATERNION and
+    # LOCAL_POSITION_NED, not needed with ODOMETRY, are never asked for and stopped at the end
+    unused = ["ATTITUDE", "HIGHRES_IMU", "GLOBAL_POSITION_INT", "VFR_HUD"]
+    assert report["trimmed"] == unused + ["ATTITUDE_QUATERNION", "LOCAL_POSITION_NED"]
     assert ATT_Q not in vehicle.intervals and LPN not in vehicle.intervals
-    stops = [m for m in vehicle.received_of("COMMAND_LONG")
-             if m.command == mavlink.MAV_CMD_SET_MESSAGE_INTERVAL and m.param2 == -1]
-    assert [mavlink.mavlink_map[int(m.param1)].msgname for m in stops] == unused  # interval -1: disabled
+    intervals = [(mavlink.mavlink_map[int(m.param1)].msgname, m.param2) for m in vehicle.received_of("COMMAND_LONG")
+                 if m.command == mavlink.MAV_CMD_SET_MESSAGE_INTERVAL]
+    assert intervals[:4] == [(n, -1) for n in unused]  # interval -1: disabled, first
+    assert [n for n, iv in intervals if iv > 0] == ["EXTENDED_SYS_STATE", "ODOMETRY"]
     assert ODOMETRY in vehicle.intervals
+
+
+def test_a_px4_that_streams_odometry_at_half_the_rate_asked_is_accepted():
+    """PX4's EKF2 publishes odometry at most every 10 ms: a 200 Hz request gets 100 Hz, and flies at that."""
+    with vehicle_pair(max_rates={ODOMETRY: TEST_RATE_HZ / 2}) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        report = session.request_streams(TEST_RATE_HZ, check_s=0.5)
+        assert report["driver"] == "odometry"
+        assert 0.45 * TEST_RATE_HZ <= report["streams"]["ODOMETRY"]["rate_hz"] <= 0.55 * TEST_RATE_HZ
 
 
 def test_trimming_keeps_a_requested_highres_imu():
@@ -162,6 +189,21 @@ def test_refusal_carries_what_the_vehicle_said_and_long_texts_are_reassembled():
         assert [(e.severity_name, e.text) for e in heard] == [("INFO", "Takeoff detected"), ("CRITICAL", reason)]
         assert [e.text for e in session.vehicle_texts] == ["Takeoff detected", reason]
         assert session.stats.statustexts_in == 2
+
+
+def test_leaving_offboard_lands_when_the_vehicle_refuses_hold():
+    """PX4 refuses AUTO.LOITER without a global position (indoors): leave to AUTO.LAND instead."""
+    with vehicle_pair(deny_modes={(4, 3)}, deny_texts={176: "No global position"}) as (session, vehicle):
+        session.connect(timeout_s=5.0)
+        session.request_streams(TEST_RATE_HZ, check_s=0.2)
+        session.arm()
+        session.start_offboard([0.0] * 8, prestream_s=0.1, prestream_count=3)
+        assert session.vehicle.mode == "OFFBOARD"
+        session.leave_offboard()
+        assert session.vehicle.mode == "AUTO.LAND"
+        sets = [(int(m.param2), int(m.param3)) for m in vehicle.received_of("COMMAND_LONG")
+                if m.command == mavlink.MAV_CMD_DO_SET_MODE]
+        assert sets[-2:] == [(4, 3), (4, 6)]
 
 
 def test_offboard_refusal_names_what_to_check():

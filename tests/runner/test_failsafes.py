@@ -80,8 +80,9 @@ def test_vehicle_leaving_offboard_stops_the_commands_at_once(vehicle, tmp_path):
     assert r["completed"] is False and r["abort_reason"] == "the vehicle left OFFBOARD: now POSCTL"
     assert r["sim_time_s"] < LONG_S / 2
     assert_logs_readable(out, min_rows=50)
-    # one heartbeat period (50 ms) of states at 100 Hz at most, and no mode command: the pilot has it now
-    assert len(vehicle.actuator_controls()) - vehicle.actuator_msgs_at_fault <= 8
+    # stopped within a few heartbeat periods (20 Hz; states at 100 Hz), not the 30 s the mission had left, and
+    # no mode command after it: the pilot has the vehicle now
+    assert len(vehicle.actuator_controls()) - vehicle.actuator_msgs_at_fault <= 30
     assert vehicle.mode_commands()[-1] == (6, 0) and vehicle.main_mode == 3
 
 

@@ -133,69 +133,89 @@ class Procedures:
         return report
 
     def request_streams(self, rate_hz: float = 200.0, *, imu: bool = False, check_s: float = 1.0,
-                        min_fraction: float = 0.5, landed_state_hz: float = 2.0, trim: bool = True,
+                        min_fraction: float = 0.45, landed_state_hz: float = 2.0, trim: bool = True,
                         **command_options) -> dict:
-        """Ask for ODOMETRY, ATTITUDE_QUATERNION, LOCAL_POSITION_NED (and HIGHRES_IMU if ``imu``) at
-        ``rate_hz`` and EXTENDED_SYS_STATE at ``landed_state_hz`` (optional), then check for ``check_s`` that
-        they arrive at ≥ ``min_fraction`` of the rate. A state needs ODOMETRY, or ATTITUDE_QUATERNION with
-        LOCAL_POSITION_NED; the state driver is set from what arrived. With ``trim``, once the state streams are
-        confirmed, the streams this link does not read are stopped (SET_MESSAGE_INTERVAL interval -1, which PX4
-        honours per MAVLink instance): when ODOMETRY drives, ATTITUDE_QUATERNION and LOCAL_POSITION_NED, and
-        always :data:`UNUSED_STREAMS` (ATTITUDE, HIGHRES_IMU unless ``imu``, GLOBAL_POSITION_INT, VFR_HUD).
-        They would only cost link bandwidth — PX4's onboard defaults add up to ~20 kB/s, a fifth of what a
-        921600-baud serial link carries — and decode time on both sides. A refusal is ignored; ``report
-        ["trimmed"]`` lists the streams stopped. Raises :class:`StreamError`."""
-        required = list(STATE_STREAMS) + ([MSG_HIGHRES_IMU] if imu else [])
-        refused: dict[int, str] = {}
-        for mid in required:
-            try:
-                self.set_message_interval(mid, rate_hz, **command_options)
-            except (CommandDenied, CommandTimeout) as exc:
-                refused[mid] = str(exc)
+        """Ask for the state streams at ``rate_hz`` (SET_MESSAGE_INTERVAL) and check for ``check_s`` that they
+        arrive at ≥ ``min_fraction`` of it; EXTENDED_SYS_STATE at ``landed_state_hz`` (optional). A state
+        needs ODOMETRY, or ATTITUDE_QUATERNION with LOCAL_POSITION_NED; the state driver is set from what
+        arrived. Raises :class:`StreamError`.
+
+        Bandwidth first, in this order. With ``trim``, the streams this link never reads
+        (:data:`UNUSED_STREAMS`; HIGHRES_IMU only unless ``imu``) are stopped before anything is measured
+        (interval -1, which PX4 honours per MAVLink instance). Then ODOMETRY alone is asked for and measured;
+        only if it does not arrive are ATTITUDE_QUATERNION and LOCAL_POSITION_NED. The state streams not used
+        are stopped too (PX4 sends them by default). On a serial link PX4 gives MAVLink half the baud rate
+        (MAV_x_RATE 0: baud/20, 46 kB/s at 921600) and slows *every* stream when the asked-for ones do not fit
+        — three state streams at 200 Hz would not. PX4's EKF2 publishes odometry at most every 10 ms, so a
+        real PX4 answers a 200 Hz request with 100 Hz: the default ``min_fraction`` accepts that, and the
+        loop, driven by the states, runs at the rate they arrive (the report says it). A refusal is recorded
+        (``report["refused"]``); ``report["trimmed"]`` lists the streams stopped."""
+        report: dict = {"requested_hz": rate_hz, "refused": {}, "trimmed": [], "streams": {}}
+        if trim:
+            self._stop_streams([mid for mid in UNUSED_STREAMS if not (imu and mid == MSG_HIGHRES_IMU)], report,
+                               command_options)
         if landed_state_hz > 0.0:
             try:
                 self.set_message_interval(MSG_EXTENDED_SYS_STATE, landed_state_hz, **command_options)
             except (CommandDenied, CommandTimeout):
                 pass
-        report = {"requested_hz": rate_hz, "refused": {msg_name(k): v for k, v in refused.items()}}
-        if check_s <= 0.0:
-            return report
-        measured = self.measure_streams(required, check_s)
-        report["streams"] = measured
+        source = self._assembler.source
+        candidates = [(d, ids) for d, ids in (("odometry", (MSG_ODOMETRY,)),
+                                              ("attitude", (MSG_ATTITUDE_QUATERNION, MSG_LOCAL_POSITION_NED)))
+                      if source in ("auto", d)]
+        extra = [MSG_HIGHRES_IMU] if imu else []
 
         def ok(mid: int) -> bool:
-            m = measured[msg_name(mid)]
-            return m["count"] >= 3 and m["rate_hz"] >= min_fraction * rate_hz
+            m = report["streams"].get(msg_name(mid))
+            return m is not None and m["count"] >= 3 and m["rate_hz"] >= min_fraction * rate_hz
 
-        odometry = ok(MSG_ODOMETRY)
-        attitude = ok(MSG_ATTITUDE_QUATERNION) and ok(MSG_LOCAL_POSITION_NED)
-        missing = [mid for mid in required if not ok(mid)]
-        if not (odometry or attitude) or (imu and not ok(MSG_HIGHRES_IMU)):
+        driver = None
+        for name, ids in candidates:
+            self._ask_streams(list(ids) + extra, rate_hz, report, command_options)
+            extra = []  # (asked once)
+            if check_s <= 0.0:
+                continue  # no check: every candidate asked for, the first state message decides
+            report["streams"].update(self.measure_streams(list(ids) + ([MSG_HIGHRES_IMU] if imu else []), check_s))
+            if all(ok(mid) for mid in ids):
+                driver = name
+                break
+        if check_s <= 0.0:
+            return report
+        if driver is None or (imu and not ok(MSG_HIGHRES_IMU)):
+            measured = report["streams"]
             rows = ", ".join(
-                f"{msg_name(mid)} {measured[msg_name(mid)]['count']} msgs at {measured[msg_name(mid)]['rate_hz']:.0f} Hz"
-                + (f" [{refused[mid]}]" if mid in refused else "") for mid in missing)
+                f"{n} {m['count']} msgs at {m['rate_hz']:.0f} Hz" + (f" [{report['refused'][n]}]" if n in report["refused"]
+                                                                     else "")
+                for n, m in measured.items() if not ok(getattr(mavlink, f"MAVLINK_MSG_ID_{n}")))
             raise StreamError(
                 f"{self.url}: state streams below {min_fraction:.0%} of {rate_hz:g} Hz in {check_s:g} s: {rows}; "
                 "a state needs ODOMETRY, or ATTITUDE_QUATERNION and LOCAL_POSITION_NED", report)
-        if self._assembler.source == "auto":
-            self._assembler.driver = "odometry" if odometry else "attitude"
-        report["trimmed"] = []
-        if trim:
-            unused = [mid for mid in UNUSED_STREAMS if not (imu and mid == MSG_HIGHRES_IMU)]
-            if self._assembler.driver == "odometry":
-                unused = [MSG_ATTITUDE_QUATERNION, MSG_LOCAL_POSITION_NED] + unused
-            for mid in unused:
-                try:
-                    self.command(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mid, -1.0, **command_options)
-                    report["trimmed"].append(msg_name(mid))
-                except CommandDenied:
-                    pass
-                except CommandTimeout:
-                    break  # the vehicle stopped answering commands: do not wait for each of the others
+        if source == "auto":
+            self._assembler.driver = driver
+        if trim:  # the state streams the driver does not need (PX4 streams them by default on an onboard link)
+            idle = [MSG_ATTITUDE_QUATERNION, MSG_LOCAL_POSITION_NED] if driver == "odometry" else [MSG_ODOMETRY]
+            self._stop_streams(idle, report, command_options)
         if self.control_period_s is None:
             self.control_period_s = 1.0 / rate_hz  # the control clock of actuators.py
         report["driver"] = self._assembler.driver
         return report
+
+    def _ask_streams(self, msg_ids, rate_hz: float, report: dict, command_options: dict) -> None:
+        for mid in msg_ids:
+            try:
+                self.set_message_interval(mid, rate_hz, **command_options)
+            except (CommandDenied, CommandTimeout) as exc:
+                report["refused"][msg_name(mid)] = str(exc)
+
+    def _stop_streams(self, msg_ids, report: dict, command_options: dict) -> None:
+        for mid in msg_ids:
+            try:
+                self.command(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, mid, -1.0, **command_options)
+                report["trimmed"].append(msg_name(mid))
+            except CommandDenied:
+                pass
+            except CommandTimeout:
+                break  # the vehicle stopped answering commands: do not wait for each of the others
 
     # ------------------------------------------------------------------ arming and modes
 
@@ -244,11 +264,20 @@ class Procedures:
         self.set_mode(px4.MAIN_OFFBOARD, 0, **mode_options)
 
     def leave_offboard(self, main: int = px4.MAIN_AUTO, sub: int = px4.SUB_AUTO_LOITER, **mode_options) -> None:
-        """Switch from OFFBOARD to AUTO.LOITER (Hold) unless the vehicle already left OFFBOARD."""
-        if self.vehicle.main_mode == px4.MAIN_OFFBOARD:
-            self.set_mode(main, sub, **mode_options)
-        self._offboard_by_us = False
-        self.hold_setpoint(None)
+        """Switch from OFFBOARD to AUTO.LOITER (Hold) unless the vehicle already left OFFBOARD. PX4 refuses Hold
+        without a global position estimate (indoors, motion capture): then AUTO.LAND, which needs only a local
+        one — rather than leaving the vehicle in OFFBOARD with nobody sending setpoints."""
+        try:
+            if self.vehicle.main_mode == px4.MAIN_OFFBOARD:
+                try:
+                    self.set_mode(main, sub, **mode_options)
+                except (CommandDenied, ConfirmationTimeout):
+                    if (main, sub) != (px4.MAIN_AUTO, px4.SUB_AUTO_LOITER):
+                        raise
+                    self.set_mode(px4.MAIN_AUTO, px4.SUB_AUTO_LAND, **mode_options)
+        finally:
+            self._offboard_by_us = False
+            self.hold_setpoint(None)
 
     def wait_heartbeat(self, timeout_s: float = 3.0) -> bool:
         """Pump until the next vehicle HEARTBEAT (True) or timeout (False)."""

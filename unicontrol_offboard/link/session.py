@@ -238,7 +238,11 @@ class Session(Procedures, ActuatorOutput):
         return tuple(e.text for e in self.vehicle_texts if e.time_s >= t_monotonic)
 
     def _lock_candidate(self, msg, src_sys: int) -> bool:
+        """An autopilot's HEARTBEAT: from component AUTOPILOT1 (as MAVSDK's ``is_autopilot``: a camera, gimbal or
+        radio of the same system that fills in its autopilot field must not be mistaken for it), not a ground
+        station's or a companion computer's, from ``target_system`` when one is given."""
         return (msg.get_msgId() == mavlink.MAVLINK_MSG_ID_HEARTBEAT
+                and msg.get_srcComponent() == mavlink.MAV_COMP_ID_AUTOPILOT1
                 and msg.autopilot != mavlink.MAV_AUTOPILOT_INVALID
                 and msg.type not in (mavlink.MAV_TYPE_GCS, mavlink.MAV_TYPE_ONBOARD_CONTROLLER)
                 and (self.target_system is None or src_sys == self.target_system))
