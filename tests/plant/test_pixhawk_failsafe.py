@@ -12,7 +12,7 @@ from __future__ import annotations
 from pymavlink.dialects.v20 import common as mavlink
 
 from tests.plant.test_pixhawk import _f2i, _i2f
-from tests.plant.test_pixhawk_lockstep import CUSTOM, LAND, _engage, _streams, _tick, lockstep_vehicle
+from tests.plant.test_pixhawk_lockstep import CUSTOM, LAND, _arm_offboard, _engage, _streams, _tick, lockstep_vehicle
 
 M = mavlink
 OFFBOARD = 6 << 16
@@ -27,12 +27,7 @@ def _set(c, name: str, value: int) -> None:
 
 def _fly_offboard(c, ticks=200):
     """Arm, OFFBOARD, climb at HOVER for ``ticks`` periods of 5 ms; returns the last ODOMETRY."""
-    _streams(c, 200)
-    _engage(c)
-    for _ in range(5):
-        _tick(c, [0.0] * 4)
-    assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
-    assert c.command(M.MAV_CMD_DO_SET_MODE, CUSTOM, 6, 0).result == M.MAV_RESULT_ACCEPTED
+    _arm_offboard(c)
     for _ in range(ticks):
         od = _tick(c, HOVER)
     return od

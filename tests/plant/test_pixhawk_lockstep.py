@@ -41,6 +41,16 @@ def _tick(c, controls, stamp_us=0):
     return c.recv("ODOMETRY", 10.0)
 
 
+def _arm_offboard(c, hz=200):
+    """State streams at ``hz``, lockstep engaged, a few idle periods, armed and in OFFBOARD."""
+    _streams(c, hz)
+    _engage(c)
+    for _ in range(5):
+        _tick(c, [0.0] * 4)
+    assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+    assert c.command(M.MAV_CMD_DO_SET_MODE, CUSTOM, 6, 0).result == M.MAV_RESULT_ACCEPTED
+
+
 def test_each_actuator_message_advances_one_period_and_a_fresh_state_follows():
     with lockstep_vehicle() as (c, loop, logs):
         _streams(c, 200)
@@ -65,12 +75,7 @@ def test_each_actuator_message_advances_one_period_and_a_fresh_state_follows():
 
 def test_offboard_loss_in_lockstep_falls_back_to_real_time_and_fails_safe_within_the_timeout():
     with lockstep_vehicle(params={"MPC_LAND_SPEED": 1.5}) as (c, loop, logs):
-        _streams(c, 250)
-        _engage(c)
-        for _ in range(5):
-            _tick(c, [0.0] * 4)
-        assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
-        assert c.command(M.MAV_CMD_DO_SET_MODE, CUSTOM, 6, 0).result == M.MAV_RESULT_ACCEPTED
+        _arm_offboard(c, 250)
         z0 = _tick(c, [0.0] * 4).z
         for _ in range(300):  # 1.5 s of simulation at 50 % throttle (hover is ~42 %), answering every state
             c.actuators([0.5] * 4)
