@@ -78,7 +78,10 @@ def _parser() -> argparse.ArgumentParser:
                    help="pixhawk mode: simulation ms per in-process HIL exchange (default 5 = one 200 Hz control "
                         "period; the software Pixhawk's estimate needs no 1 kHz IMU, the physics still runs at "
                         "--physics-hz)")
-    p.add_argument("--hil-channels", default="", help="hil mode: comma list of output functions per channel")
+    p.add_argument("--hil-channels", default="",
+                   help="hil mode: comma list of output functions per channel, '-' reverses a servo (default: "
+                        "the model's outputs in order, each surface reversed whose positive command gives a "
+                        "negative moment, as PX4 expects positive servo = positive moment)")
     p.add_argument("--sysid", type=int, default=1)
     p.add_argument("--duration", type=float, default=None, help="stop after this much simulation time [s]")
     p.add_argument("--ready-file", default=None)
@@ -225,15 +228,30 @@ def _run_pixhawk(args, plant, cfg, params, stop, log) -> int:
     return 0
 
 
+def hil_channels(plant) -> list[str]:
+    """The default HIL channel map: the model's outputs in order (PX4 output functions: HIL_ACT_FUNCn / the
+    mixer), each control surface reversed whose positive command gives a negative moment in the model
+    (``pixhawk/surface[i]/sign``) — PX4 takes a positive servo command to mean a positive moment (roll right,
+    nose up, nose right), as px4-jsbsim-bridge reverses JSBSim's surfaces."""
+    from .pixhawk_airframe import from_model
+
+    af = from_model(plant.info)
+    reversed_outputs = {s.output for s in af.surfaces if s.sign < 0}
+    return [("-" if i in reversed_outputs else "") + name for i, name in enumerate(plant.output_names)]
+
+
 def _run_hil(args, plant, stop, log) -> int:
     from .hil import HilBridge, run_hil
     from .link import MavlinkLink
     from .transport import open_transport
     transport = open_transport(args.hil)
     steps = max(1, int(round(args.hil_dt_ms * args.physics_hz / 1000.0)))
-    channels = [c.strip() for c in args.hil_channels.split(",")] if args.hil_channels else None
+    channels = [c.strip() for c in args.hil_channels.split(",")] if args.hil_channels else hil_channels(plant)
+    serial = args.hil.startswith("serial:") or args.hil.startswith("/")
     bridge = HilBridge(plant, MavlinkLink(transport, args.sysid, 51), steps_per_exchange=steps, channels=channels,
-                       allow_lockstep=args.hil.startswith("tcp:") and args.lockstep, log=log)
+                       allow_lockstep=args.hil.startswith("tcp:") and args.lockstep, heartbeat_s=1.0 if serial else 0.0,
+                       log=log)
+    log("hil channels: " + ",".join(channels))
     _announce({"mode": "hil", "airframe": args.airframe, "hil": transport.url,
                "hil_port": getattr(transport, "local_port", "")}, args.ready_file)
     write = _status_writer(args.quiet)

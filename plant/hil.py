@@ -5,9 +5,11 @@ software Pixhawk in-process (:class:`plant.link.InProcessLink`). Per exchange it
 
 1. steps the physics ``steps_per_exchange`` times (the HIL period ``dt``, 4 ms by default as
    px4-jsbsim-bridge; 1 ms for the software Pixhawk),
-2. sends HIL_GPS when the GPS produced a fix during the period, HIL_STATE_QUATERNION (truth) when its
-   interval is due (200 Hz by default; the peer sets it with SET_MESSAGE_INTERVAL, or asks for one
-   with REQUEST_MESSAGE; other commands are answered UNSUPPORTED), then HIL_SENSOR
+2. sends HIL_GPS when the GPS produced a fix during the period, HIL_STATE_QUATERNION (truth) only once the
+   peer asked for it with SET_MESSAGE_INTERVAL (PX4 SITL asks for 200 Hz; interval 0 = 200 Hz) or
+   REQUEST_MESSAGE — never unasked: a Pixhawk in HITL takes it as its own attitude and position, and PX4's
+   handler rescales the accelerometer HIL_SENSOR feeds (jMAVSim does not send it by default either);
+   other commands are answered UNSUPPORTED — then HIL_SENSOR
    (``id`` 0, ``time_usec`` = simulation time, ``fields_updated`` = the OR of the sensor updates
    during the period, bits as PX4's simulator_mavlink reads them: accel 0x7, gyro 0x38, mag 0x1C0,
    abs_pressure 0x200, diff_pressure 0x400, pressure_alt 0x800, temperature 0x1000),
@@ -15,7 +17,10 @@ software Pixhawk in-process (:class:`plant.link.InProcessLink`). Per exchange it
    HIL_ACTUATOR_CONTROLS (bounded: a timeout is logged and counted and the simulation goes on).
 
 HIL_ACTUATOR_CONTROLS ``controls[i]`` is PX4 output channel i+1; the channel map sends it to the
-plant output of that function (PX4 output-function order, e.g. Motor1..Motor4). Motors are clamped
+plant output of that function (PX4 output-function order, e.g. Motor1..Motor4), reversed when the map
+names it ``-Servo1`` (PX4 takes a positive servo command to give a positive moment; a model whose
+surfaces are the other way round is reversed at this boundary, as px4-jsbsim-bridge does for JSBSim's).
+On a serial link the bridge also sends a HEARTBEAT at 1 Hz (PX4's USB autostart can wait for one). Motors are clamped
 to [0, 1], servos to [-1, 1], NaN becomes 0 (idle/neutral), each counted. ``mode`` bit 128
 (MAV_MODE_FLAG_SAFETY_ARMED) arms; disarmed means the plant holds its actuators idle. On a serial
 link (HITL) ``flags`` is PX4's motor-channel bitmask, not a lockstep flag, so lockstep is disabled.
@@ -38,7 +43,7 @@ G0_M_S2 = 9.80665
 HIL_STATE_ID = mavlink.MAVLINK_MSG_ID_HIL_STATE_QUATERNION
 HIL_SENSOR_ID = mavlink.MAVLINK_MSG_ID_HIL_SENSOR
 HIL_GPS_ID = mavlink.MAVLINK_MSG_ID_HIL_GPS
-DEFAULT_STATE_INTERVAL_US = 5000  # 200 Hz
+DEFAULT_STATE_INTERVAL_US = 5000  # 200 Hz: what SET_MESSAGE_INTERVAL with interval 0 restores
 _hil_sensor = constructor(mavlink.MAVLink_hil_sensor_message)
 _hil_state = constructor(mavlink.MAVLink_hil_state_quaternion_message)
 _hil_gps = constructor(mavlink.MAVLink_hil_gps_message)
@@ -60,13 +65,18 @@ class ChannelMap:
     def __init__(self, output_names, channels=None):
         self.output_names = tuple(output_names)
         channels = tuple(channels) if channels else self.output_names
-        unknown = [c for c in channels if c and c not in self.output_names]
+        names = [c[1:] if c.startswith("-") else c for c in channels]
+        unknown = [c for c in names if c and c not in self.output_names]
         if unknown:
             raise ValueError(f"channel map names {unknown} not among the plant outputs {self.output_names}")
-        self.channels = channels
-        self.index = [self.output_names.index(c) if c else None for c in channels]
         self.is_motor = [n.startswith("Motor") for n in self.output_names]
-        self._plan = [(ch, dst) + self.limits(dst) for ch, dst in enumerate(self.index) if dst is not None]
+        reversed_motors = [c for c in channels if c.startswith("-") and self.is_motor[self.output_names.index(c[1:])]]
+        if reversed_motors:
+            raise ValueError(f"channel map reverses motors {reversed_motors}: only servos can be reversed")
+        self.channels = channels
+        self.index = [self.output_names.index(c) if c else None for c in names]
+        self.sign = [-1.0 if c.startswith("-") else 1.0 for c in channels]
+        self._plan = [(ch, dst, self.sign[ch]) + self.limits(dst) for ch, dst in enumerate(self.index) if dst is not None]
 
     def limits(self, out: int) -> tuple[float, float]:
         return (0.0, 1.0) if self.is_motor[out] else (-1.0, 1.0)
@@ -75,10 +85,10 @@ class ChannelMap:
         """Controls in channel order -> values in plant output order, clamped; NaN -> 0."""
         out = [0.0] * len(self.output_names)
         n = len(controls)
-        for ch, dst, lo, hi in self._plan:
+        for ch, dst, sign, lo, hi in self._plan:
             if ch >= n:
                 continue
-            v = float(controls[ch])
+            v = sign * float(controls[ch])
             if not lo <= v <= hi:  # also true for NaN
                 if v != v or v in (math.inf, -math.inf):
                     if counters is not None:
@@ -109,8 +119,8 @@ class HilBridge:
     """Plant + sensors <-> HIL messages on one link (``send``/``poll``/``fileno`` interface)."""
 
     def __init__(self, plant, link, *, steps_per_exchange: int = 4, channels=None,
-                 state_interval_us: int = DEFAULT_STATE_INTERVAL_US, allow_lockstep: bool = True,
-                 lockstep_timeout_s: float = 1.0, log=print):
+                 state_interval_us: int = -1, allow_lockstep: bool = True,
+                 lockstep_timeout_s: float = 1.0, heartbeat_s: float = 0.0, log=print):
         if steps_per_exchange < 1:
             raise ValueError("steps_per_exchange must be >= 1")
         self.plant, self.link, self.log = plant, link, log
@@ -128,6 +138,8 @@ class HilBridge:
         self._fresh_actuators = False
         self._next_state_us = 0
         self._home = None
+        self.heartbeat_s = heartbeat_s  # > 0: our own HEARTBEAT this often (serial HITL)
+        self._next_heartbeat = 0.0
         if hasattr(link, "handler"):
             link.handler = self.handle  # in-process: the peer's answers arrive synchronously
         self.plant.set_actuators(self.outputs, False)
@@ -189,6 +201,10 @@ class HilBridge:
             self._next_state_us = t + self.state_interval_us - (t - self._next_state_us) % self.state_interval_us
             self.link.send(self.state_message(t))
             self.stats.state_msgs += 1
+        if self.heartbeat_s > 0.0 and time.monotonic() >= self._next_heartbeat:
+            self._next_heartbeat = time.monotonic() + self.heartbeat_s
+            self.link.send(mavlink.MAVLink_heartbeat_message(mavlink.MAV_TYPE_GENERIC, mavlink.MAV_AUTOPILOT_INVALID,
+                                                             0, 0, mavlink.MAV_STATE_ACTIVE, 3))
         a, g, m = s.accel_b_m_s2, s.gyro_b_rad_s, s.mag_b_gauss
         self._fresh_actuators = False
         self.link.send(_hil_sensor(

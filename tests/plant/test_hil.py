@@ -9,7 +9,7 @@ import threading
 import pytest
 from pymavlink.dialects.v20 import common as mavlink
 
-from plant.hil import HilBridge, run_hil
+from plant.hil import ChannelMap, HilBridge, run_hil
 from plant.link import MavlinkLink
 from plant.physics import Plant, PlantConfig
 from plant.transport import open_transport
@@ -169,3 +169,75 @@ def test_hil_state_quaternion_interval_follows_set_message_interval():
     assert sum(m.get_type() == "HIL_STATE_QUATERNION" for m in asked) == 1
     assert abs(n50 - 50) <= 2
     assert not any(m.get_type() == "HIL_STATE_QUATERNION" for m in later), "-1 stops the stream"
+
+
+def test_ground_truth_is_sent_only_when_the_peer_asks():
+    """A Pixhawk in HITL never asks for HIL_STATE_QUATERNION, and takes it, unasked, as its own state (its
+    handler also rescales the accelerometer HIL_SENSOR feeds): the plant sends none until asked."""
+    with HilServer() as srv:
+        peer = Px4SimClient(srv.port)
+        peer.send(mavlink.MAVLink_heartbeat_message(mavlink.MAV_TYPE_QUADROTOR, mavlink.MAV_AUTOPILOT_PX4, 0, 0, 0, 3))
+        first = peer.recv_sensor(timeout_s=10.0)
+        peer.actuators([0.0] * 4, t_us=first.time_usec)
+        _lockstep_run(peer, 100, others=(unasked := []))
+        peer.send(mavlink.MAVLink_command_long_message(1, 1, mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, 0,
+                                                       mavlink.MAVLINK_MSG_ID_HIL_STATE_QUATERNION, 0, 0, 0, 0, 0, 0))
+        _lockstep_run(peer, 5, others=[])
+        _lockstep_run(peer, 250, others=(asked := []))  # 1 s at the default (interval 0) 200 Hz
+        peer.close()
+    assert not any(m.get_type() == "HIL_STATE_QUATERNION" for m in unasked)
+    assert abs(sum(m.get_type() == "HIL_STATE_QUATERNION" for m in asked) - 200) <= 3
+
+
+def test_channel_map_reverses_servos_and_refuses_to_reverse_a_motor():
+    m = ChannelMap(("Motor1", "Servo1", "Servo2"), ["Motor1", "-Servo1", "Servo2"])
+    assert m.to_outputs([0.5, 0.3, 0.3]) == [0.5, -0.3, 0.3]
+    with pytest.raises(ValueError, match="only servos"):
+        ChannelMap(("Motor1", "Servo1"), ["-Motor1", "Servo1"])
+
+
+def test_fixed_wing_default_channels_give_the_moments_px4_expects():
+    """PX4 takes a positive servo command to mean a positive moment: roll right, nose up, nose right. Our
+    model's surfaces are the other way round (pixhawk/surface[i]/sign = -1), so `--mode hil` reverses them by
+    default: each channel, trimmed +0.15, turns the aircraft the positive way about its axis."""
+    from plant.cli import hil_channels
+    from plant.link import InProcessLink
+
+    plant0 = Plant(PlantConfig(airframe="agile_fixed_wing", seed=3, initial="air:30:9", sensor_noise=False))
+    channels = hil_channels(plant0)
+    assert channels == ["Motor1", "-Servo1", "-Servo2", "-Servo3"]
+    assert hil_channels(Plant(PlantConfig(airframe="quadrotor", seed=3))) == ["Motor1", "Motor2", "Motor3", "Motor4"]
+    sign = [-1.0 if c.startswith("-") else 1.0 for c in channels]
+    trim = [s * u for s, u in zip(sign, plant0.trim.controls)]  # the trim as PX4 would command it
+
+    def rates_after(controls, t_s=0.15):
+        plant = Plant(PlantConfig(airframe="agile_fixed_wing", seed=3, initial="air:30:9", sensor_noise=False))
+        end, _ = InProcessLink.pair()
+        bridge = HilBridge(plant, end, steps_per_exchange=4, channels=channels, allow_lockstep=False)
+        bridge.handle(mavlink.MAVLink_hil_actuator_controls_message(0, list(controls) + [0.0] * 12, 128, 0))
+        for _ in range(int(t_s / 0.004)):
+            bridge.exchange()
+        return plant.hil_state()[1]  # body rates p, q, r
+
+    base = rates_after(trim)
+    for ch, axis in ((1, 0), (2, 1), (3, 2)):  # aileron -> roll, elevator -> pitch, rudder -> yaw
+        cmd = list(trim)
+        cmd[ch] += 0.15
+        assert rates_after(cmd)[axis] - base[axis] > 0.05, (channels[ch], axis)
+
+
+def test_a_serial_bridge_sends_its_own_heartbeat_once_a_second():
+    """PX4's USB autostart can wait for a HEARTBEAT before it starts MAVLink (HITL over serial)."""
+    from plant.link import InProcessLink
+
+    plant = Plant(PlantConfig(airframe="quadrotor", seed=3))
+    end, px4 = InProcessLink.pair()
+    bridge = HilBridge(plant, end, steps_per_exchange=4, allow_lockstep=False, heartbeat_s=1.0)
+    for _ in range(10):
+        bridge.exchange()
+    beats = [m for m in px4.poll() if m.get_type() == "HEARTBEAT"]
+    assert len(beats) == 1 and beats[0].autopilot == mavlink.MAV_AUTOPILOT_INVALID  # a simulator, not a vehicle
+    quiet = HilBridge(Plant(PlantConfig(airframe="quadrotor", seed=3)), (e2 := InProcessLink.pair())[0],
+                      allow_lockstep=False)
+    quiet.exchange()
+    assert not any(m.get_type() == "HEARTBEAT" for m in e2[1].poll())  # TCP/SITL: none (PX4 needs none)
