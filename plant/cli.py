@@ -82,6 +82,9 @@ def _parser() -> argparse.ArgumentParser:
                    help="hil mode: comma list of output functions per channel, '-' reverses a servo (default: "
                         "the model's outputs in order, each surface reversed whose positive command gives a "
                         "negative moment, as PX4 expects positive servo = positive moment)")
+    p.add_argument("--keep-state", action="store_true",
+                   help="hil mode: a PX4 that reconnects flies on from where the last one left the vehicle "
+                        "(default: the plant starts over at its initial condition)")
     p.add_argument("--sysid", type=int, default=1)
     p.add_argument("--duration", type=float, default=None, help="stop after this much simulation time [s]")
     p.add_argument("--ready-file", default=None)
@@ -265,7 +268,7 @@ def _run_hil(args, plant, stop, log) -> int:
     end_us = None if args.duration is None else plant.time_us + int(args.duration * 1e6)
     try:
         run_hil(bridge, lambda: stop() or (end_us is not None and plant.time_us >= end_us),
-                steps / args.physics_hz, status=status)
+                steps / args.physics_hz, status=status, restart_on_reconnect=not args.keep_state)
     finally:
         s = bridge.stats
         link_stats = bridge.link.stats

@@ -168,6 +168,16 @@ class HilBridge:
         else:
             self.stats.other_msgs += 1
 
+    def restart(self) -> None:
+        """A new peer (PX4 restarted and reconnected): the plant back to its initial state — a vehicle at
+        home, not wherever the last run left it — and the exchange as on first contact (no lockstep, no
+        actuators, ground truth only once asked for again)."""
+        self.plant.reset()
+        self.lockstep = self.actuators_seen = self.armed = self._fresh_actuators = False
+        self.outputs = [0.0] * len(self.map.output_names)
+        self.plant.set_actuators(self.outputs, False)
+        self.state_interval_us, self._next_state_us = -1, 0
+
     def _on_actuators(self, msg) -> None:
         self.stats.actuator_msgs += 1
         self.armed = bool(msg.mode & ARMED_FLAG)
@@ -246,13 +256,23 @@ class HilBridge:
             fd = self.link.fileno()  # a TCP peer may have reconnected
 
 
-def run_hil(bridge: HilBridge, stop, period_s: float, status=None, status_every_s: float = 1.0) -> None:
+def run_hil(bridge: HilBridge, stop, period_s: float, status=None, status_every_s: float = 1.0,
+            restart_on_reconnect: bool = True) -> None:
     """Serve a HIL peer until ``stop()`` is true: wait for it to connect, then exchange — in lockstep
     when the peer asks for it, otherwise paced to the wall clock (``period_s`` per exchange).
-    ``status(bridge)`` is called every ``status_every_s``. A peer that disconnects leaves lockstep."""
+    ``status(bridge)`` is called every ``status_every_s``. A peer that disconnects leaves lockstep; a peer
+    that connects after another one starts a new run (``bridge.restart``) unless ``restart_on_reconnect``
+    is off."""
     transport = getattr(bridge.link, "transport", None)
+    stats = getattr(transport, "stats", None)
+    connects = getattr(stats, "connects", 0)
     next_wall = next_status = time.monotonic()
     while not stop():
+        if stats is not None and stats.connects != connects:
+            if connects and restart_on_reconnect:
+                bridge.restart()
+                bridge.log(f"HIL: a new peer connected ({getattr(transport, 'peer', '')}): the plant starts over")
+            connects = stats.connects
         now = time.monotonic()
         if status is not None and now >= next_status:
             status(bridge)

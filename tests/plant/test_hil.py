@@ -241,3 +241,22 @@ def test_a_serial_bridge_sends_its_own_heartbeat_once_a_second():
                       allow_lockstep=False)
     quiet.exchange()
     assert not any(m.get_type() == "HEARTBEAT" for m in e2[1].poll())  # TCP/SITL: none (PX4 needs none)
+
+
+def test_a_reconnecting_px4_finds_the_plant_back_at_its_start():
+    """PX4 SITL restarted: the new run starts at home, at rest, at t = 0 — not where the last one crashed."""
+    with HilServer() as srv:
+        peer = Px4SimClient(srv.port)
+        peer.hello()
+        first = peer.recv_sensor(timeout_s=10.0)
+        peer.actuators([1.0] * 4, armed=True, lockstep=True, t_us=first.time_usec)
+        climbed = _lockstep_run(peer, 250, controls=(1.0,) * 4, armed=True)[-1]  # 1 s at full throttle
+        peer.close()
+        assert climbed.time_usec > 900_000 and climbed.pressure_alt > first.pressure_alt + 2.0
+        again = Px4SimClient(srv.port)
+        again.hello()
+        restart = again.recv_sensor(timeout_s=10.0)
+        again.close()
+    assert restart.time_usec <= first.time_usec + 8000  # simulation time starts over
+    assert abs(restart.pressure_alt - first.pressure_alt) < 0.5 and not srv.bridge.armed
+    assert any("starts over" in line for line in srv.logs)
