@@ -20,6 +20,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -39,6 +40,19 @@ def fly(name: str, wind: str | None) -> tuple[dict | None, str]:
             return None, f"no report (exit {proc.returncode}): {proc.stderr.strip()[-300:]}"
 
 
+def host_reference_ms(n: int = 2_000_000) -> float:
+    """Best of three of a fixed pure-Python loop, in ms: how fast this machine is right now, so that figures
+    taken at different times (a shared or virtual machine drifts) can be compared by their ratio to it."""
+    best = float("inf")
+    for _ in range(3):
+        t0 = time.perf_counter()
+        acc = 0
+        for i in range(n):
+            acc += i
+        best = min(best, time.perf_counter() - t0)
+    return best * 1e3
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("missions", nargs="*", default=DEFAULT)
@@ -46,6 +60,7 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=1, help="flights per mission (medians are printed)")
     args = ap.parse_args()
     many = args.repeat > 1
+    print(f"host reference: {host_reference_ms():.0f} ms for a 2M-step Python loop (best of 3; lower is faster)")
     print(f"{'mission':<26} {'rtf ×':>7} {'p50 µs':>8} {'p99 µs':>8} {'sim s':>7} {'wall s':>7}  result"
           + ("   rtf best/worst" if many else ""))
     for name in args.missions:
