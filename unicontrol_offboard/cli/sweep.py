@@ -24,7 +24,6 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 
-
 def add_parser(sub) -> None:
     p = sub.add_parser("sweep", help="fly missions once per seed against the embedded SIL, tabulate the criteria",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
