@@ -244,3 +244,19 @@ def test_bad_roll_out_option_names_its_key(tmp_path, line, problem):
     with pytest.raises(MissionError) as ei:
         load_mission(write(tmp_path, text))
     assert ei.value.key == f"segment[1].{key}" and problem in ei.value.problem
+
+
+@pytest.mark.parametrize("psi_deg", [0.0, 60.0, -120.0, 179.0])
+def test_a_hover_begun_in_a_hang_keeps_the_hang(psi_deg):
+    # a fixed-wing hanging on its propeller, pitched up from flight along psi: its belly faces psi. The hover
+    # segment's reference is then that very attitude (no 180 deg roll about the thrust axis to start with)
+    from unicontrol_offboard.missions.segments import Segment, heading_of
+    q = fr.q_from_euler(0.0, math.radians(89.9), math.radians(psi_deg))
+    assert math.degrees(heading_of(q, math.pi / 2)) == pytest.approx(psi_deg, abs=0.01)
+    seg = Segment(kind="hover", name="hang", params={"duration_s": 1.0})
+    seg.begin(SegmentContext(State(q=q), math.pi / 2))
+    ref = seg.reference(0.0, State(q=q))
+    assert math.degrees(fr.rotation_angle(fr.qmul(fr.qconj(q), ref.q))) < 0.2
+    # a quadrotor's heading is its nose's, level or not
+    q_quad = fr.q_from_euler(0.0, 0.0, math.radians(psi_deg))
+    assert math.degrees(heading_of(q_quad, 0.0)) == pytest.approx(psi_deg, abs=0.01)

@@ -44,11 +44,13 @@ class SegmentContext:
 
 
 def heading_of(q, hover_pitch_rad: float) -> float:
-    """Nose heading: yaw of the body x axis, or (near the vertical) of the body's −z/belly direction."""
+    """Nose heading: yaw of the body x axis, or (near the vertical) of the belly, body +z: an aircraft that
+    pitched up to hang on its propeller from flight along ψ faces its belly along ψ (``q_from_euler(0, 90°, ψ)``),
+    so a hover segment begun in a hang keeps that attitude instead of asking for a 180° torque roll."""
     nose = to_inertial(q, (1.0, 0.0, 0.0))
     if math.hypot(nose[0], nose[1]) > 0.3:
         return math.atan2(nose[1], nose[0])
-    belly = to_inertial(q, (0.0, 0.0, -1.0)) if hover_pitch_rad > 0.0 else nose
+    belly = to_inertial(q, (0.0, 0.0, 1.0)) if hover_pitch_rad > 0.0 else nose
     return math.atan2(belly[1], belly[0]) if math.hypot(belly[0], belly[1]) > 1e-6 else euler_from_q(q)[2]
 
 
