@@ -69,7 +69,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--set", dest="sets", action="append", default=[], metavar="NAME=VALUE",
                    help="a software-Pixhawk parameter (COM_OF_LOSS_T, EST_*, ...) or a plant knob")
-    p.add_argument("--initial", default="ground", help="ground | air:ALT_M:SPEED_M_S")
+    p.add_argument("--initial", default="ground",
+                   help="ground | air:ALT_M:SPEED_M_S (a fixed-wing below its trim speed hangs on its propeller; "
+                        "as a software Pixhawk the plant holds it there until 0.2 s into OFFBOARD)")
     p.add_argument("--physics-hz", type=float, default=1000.0)
     p.add_argument("--no-noise", action="store_true", help="sensors without noise")
     p.add_argument("--home", default="45.5048,-73.5772,30.0", help="LAT,LON,ALT_M of home")

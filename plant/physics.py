@@ -25,7 +25,8 @@ the fixed-wing starts in its level trim at SPEED, or hanging nose-up on its prop
 
 Beyond the core interface: ``pop_sensors()`` (bits/GPS accumulated since the previous call, for
 readers that skip steps), ``latest_gps``/``gps_count``, ``actuator_state()`` (rpm, deg),
-``trim``, ``step_index``, ``fdm`` (the FGFDMExec), ``info`` (validated model), ``close()``.
+``trim``, ``hanging`` (an air start hanging on the propeller), ``hold(on)``/``held`` (JSBSim's hold-down),
+``step_index``, ``fdm`` (the FGFDMExec), ``info`` (validated model), ``close()``.
 """
 
 from __future__ import annotations
@@ -152,6 +153,8 @@ class Plant:
         for p in ("ic/phi-rad", "ic/psi-true-rad", "ic/p-rad_sec", "ic/q-rad_sec", "ic/r-rad_sec",
                   "ic/u-fps", "ic/v-fps", "ic/w-fps"):
             fdm[p] = 0.0
+        self.hanging = False  # a fixed-wing air start below its trim speed hangs nose-up on its propeller
+        fdm["forces/hold-down"] = 0.0
         if self._init_kind == "ground":
             th = math.radians(self.info.defaults.get("params/ground-pitch-deg", 0.0))
             depth = max(-x * math.sin(th) + z * math.cos(th) for x, _y, z in self.info.contacts_body_m)
@@ -168,6 +171,7 @@ class Plant:
                     b = self.trim.beta_rad
                 else:
                     th, v = math.pi / 2 - 1e-6, 0.0  # hang nose-up on the propeller
+                    self.hanging = True
             fdm["ic/theta-rad"] = th
             fdm["ic/u-fps"] = v * math.cos(a) * math.cos(b) / FT
             fdm["ic/v-fps"] = v * math.sin(b) / FT
@@ -188,6 +192,17 @@ class Plant:
     @property
     def step_index(self) -> int:
         return self._k
+
+    @property
+    def held(self) -> bool:
+        """Whether the aircraft is held in place (:meth:`hold`)."""
+        return bool(self._fdm["forces/hold-down"])
+
+    def hold(self, on: bool) -> None:
+        """Hold the aircraft where it is (JSBSim's ``forces/hold-down``: its accelerations are zero, so it keeps
+        its position, attitude and — zero — velocity and rates) or let it go. Time, actuators and sensors run
+        on. The software Pixhawk holds a fixed-wing that starts hanging on its propeller until OFFBOARD."""
+        self._fdm["forces/hold-down"] = 1.0 if on else 0.0
 
     def set_actuators(self, controls: Sequence[float], armed: bool) -> None:
         """controls[i] -> output i: motors [0, 1] (0 idle .. 1 max speed), servos [-1, 1].

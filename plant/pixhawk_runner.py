@@ -23,6 +23,13 @@ Pacing (issue 3 §4):
 - ``frozen_start``: in lockstep mode, hold the world at its first step until the first actuator
   message (streams still go out, paced on the wall clock), so two runs that receive the same message
   sequence are identical to the bit (the real-time prelude otherwise depends on the wall clock).
+- a fixed-wing that starts hanging on its propeller (``plant.hanging``: an air start below its trim speed) is
+  held in place (``plant.hold``, JSBSim's hold-down) until 0.2 s after the Pixhawk is armed in OFFBOARD
+  (``HANG_RELEASE_S``: by then the servos and the motor are where the offboard controller puts them): no autopilot
+  mode holds a hang (PX4's Hold is a fixed-wing loiter), so the prelude — streams, arming, the setpoint
+  stream, the mode switch — would drop it out of the hang before the offboard controller takes over. This
+  stands in for the pilot's hand (or a stand) at the start of a prop-hang; time, motor, servos and sensors
+  run as usual meanwhile.
 
 Speed in lockstep (``pipeline``, ``spin_s``):
 
@@ -51,6 +58,8 @@ _yield = getattr(os, "sched_yield", lambda: None)
 
 
 class PixhawkLoop:
+    HANG_RELEASE_S = 0.2  # a hanging start is let go this long after OFFBOARD: the servos and the motor are then
+    # where the offboard controller puts them (the servos slew 50 deg in 0.14 s), not where Hold left them
     def __init__(self, plant, bridge, pixhawk, links, *, lockstep: bool = True, realtime_factor: float = 1.0,
                  lockstep_wait_s: float = 0.5, frozen_start: bool = False, pipeline: bool = True,
                  spin_s: float = 0.002, log=print):
@@ -75,15 +84,35 @@ class PixhawkLoop:
         self._poller = select.poll()
         for fd in self._fds:
             self._poller.register(fd, select.POLLIN)
+        self._held = bool(getattr(plant, "hanging", False)) and hasattr(plant, "hold")
+        self._release_at_us = None
+        if self._held:
+            plant.hold(True)
+            log("hanging on the propeller: held in place until OFFBOARD")
         self.step()  # one exchange: the pixhawk has sensors and an estimate from the start
         self._rebase()
 
     # ------------------------------------------------------------ stepping
     def step(self) -> None:
+        if self._held:
+            self._hold_step()
         t0 = self.plant.time_us
         self.bridge.exchange()
         if not self.step_us:
             self.step_us = max(1, self.plant.time_us - t0)
+
+    def _hold_step(self) -> None:
+        """A hanging start: let go ``HANG_RELEASE_S`` after the Pixhawk is armed in OFFBOARD (module docstring)."""
+        if not (self.px.armed and self.px.offboard_selected):
+            self._release_at_us = None
+            return
+        now = self.plant.time_us
+        if self._release_at_us is None:
+            self._release_at_us = now + int(self.HANG_RELEASE_S * 1e6)
+        elif now >= self._release_at_us:
+            self._held = False
+            self.plant.hold(False)
+            self.log(f"released from the hang at t={now / 1e6:.3f} s, {self.HANG_RELEASE_S:g} s into OFFBOARD")
 
     def _rebase(self) -> None:
         self._rt_wall0, self._rt_sim0 = time.monotonic(), self.plant.time_us

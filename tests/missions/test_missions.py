@@ -260,3 +260,41 @@ def test_a_hover_begun_in_a_hang_keeps_the_hang(psi_deg):
     # a quadrotor's heading is its nose's, level or not
     q_quad = fr.q_from_euler(0.0, 0.0, math.radians(psi_deg))
     assert math.degrees(heading_of(q_quad, 0.0)) == pytest.approx(psi_deg, abs=0.01)
+
+
+def test_attitude_error_metric_is_the_rotation_angle_at_any_attitude():
+    # a hanging fixed-wing (nose vertical, where Euler roll and yaw are degenerate): the reference hangs with its
+    # belly north; the aircraft turns 12 deg about its thrust axis for a second and tilts 5 deg for another, and
+    # its quaternion flips sign at random (the same attitude): the metric is the rotation angle, 12 deg
+    n = 400
+    t = np.linspace(0.0, 4.0, n)
+    q_ref = np.tile(fr.q_from_euler(0.0, math.radians(90.0), 0.0), (n, 1))
+    rng = np.random.default_rng(3)
+    q = []
+    for ti, qr in zip(t, q_ref):
+        d = fr.q_from_euler(math.radians(12.0) * (1 < ti < 2), math.radians(5.0) * (2.5 < ti < 3.5), 0.0)
+        qq = np.array(fr.qmul(qr, d))
+        q.append(qq if rng.random() < 0.5 else -qq)
+    log = {"t": t, "p_i": np.zeros((n, 3)), "p_ref": np.zeros((n, 3)), "q": np.array(q), "q_ref": q_ref,
+           "omega_b": np.zeros((n, 3)), "maneuver": np.ones(n, bool)}
+    m = compute_metrics(log, "hover")
+    assert m["max_attitude_error_deg"] == pytest.approx(12.0, abs=0.01)
+
+
+def test_tilt_error_metric_ignores_the_twist_about_the_thrust_axis():
+    # the same hanging fixed-wing: a 12 deg twist about its thrust axis (body x) is no tilt; a 5 deg pitch is
+    n = 400
+    t = np.linspace(0.0, 4.0, n)
+    q_ref = np.tile(fr.q_from_euler(0.0, math.radians(90.0), 0.0), (n, 1))
+    q = np.array([fr.qmul(qr, fr.q_from_euler(math.radians(12.0) * (1 < ti < 2), math.radians(5.0) * (2.5 < ti < 3.5),
+                                              0.0)) for ti, qr in zip(t, q_ref)])
+    log = {"t": t, "p_i": np.zeros((n, 3)), "p_ref": np.zeros((n, 3)), "q": q, "q_ref": q_ref,
+           "omega_b": np.zeros((n, 3)), "maneuver": np.ones(n, bool), "force_axis_b": (1.0, 0.0, 0.0)}
+    m = compute_metrics(log, "hover")
+    assert m["max_tilt_error_deg"] == pytest.approx(5.0, abs=0.01)
+    assert m["max_attitude_error_deg"] == pytest.approx(12.0, abs=0.01)
+    # a quadrotor's thrust axis is -z: a pure yaw is no tilt either
+    log["force_axis_b"] = (0.0, 0.0, -1.0)
+    log["q_ref"] = np.tile((1.0, 0.0, 0.0, 0.0), (n, 1))
+    log["q"] = np.array([fr.q_from_euler(0.0, 0.0, math.radians(30.0) * (ti > 2)) for ti in t])
+    assert compute_metrics(log, "hover")["max_tilt_error_deg"] == pytest.approx(0.0, abs=1e-6)

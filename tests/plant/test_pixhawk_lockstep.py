@@ -16,10 +16,10 @@ CUSTOM = M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
 
 
 @contextmanager
-def lockstep_vehicle(params=None, frozen_start=False, wait_s=0.5, seed=11, initial="ground"):
+def lockstep_vehicle(params=None, frozen_start=False, wait_s=0.5, seed=11, initial="ground", airframe="quadrotor"):
     logs: list[str] = []
-    with software_pixhawk(seed=seed, initial=initial, log=logs.append, lockstep=True, params=params,
-                          frozen_start=frozen_start, lockstep_wait_s=wait_s) as (client, loop):
+    with software_pixhawk(airframe=airframe, seed=seed, initial=initial, log=logs.append, lockstep=True,
+                          params=params, frozen_start=frozen_start, lockstep_wait_s=wait_s) as (client, loop):
         yield client, loop, logs
 
 
@@ -140,3 +140,31 @@ def test_lockstep_runs_are_identical_for_the_same_seed_and_messages():
     assert len(a) == len(b) == 200
     assert a == b
     assert a[-1][3] < a[0][3] - 0.5  # it did fly (so equality is not trivial)
+
+
+def test_a_hanging_fixed_wing_is_held_until_offboard_and_let_go_after_0_2_s():
+    # no autopilot mode holds a hang: the plant holds it (JSBSim hold-down) through the prelude, whatever Hold
+    # commands, and lets go 0.2 s (40 periods) into OFFBOARD
+    with lockstep_vehicle(airframe="agile_fixed_wing", initial="air:30:0", frozen_start=True,
+                          params={"EST_ERR_EN": 0}) as (c, loop, logs):
+        assert loop.plant.hanging and loop.plant.held
+        _streams(c, 200)
+        _engage(c)
+        first = _tick(c, [1.0, 1.0, 1.0, 1.0])
+        for _ in range(100):  # 0.5 s in Hold, the setpoints ignored (not OFFBOARD): still hanging, still
+            od = _tick(c, [1.0, 1.0, 1.0, 1.0])
+        assert (od.x, od.y, od.z, od.vx, od.vy, od.vz) == (first.x, first.y, first.z, 0.0, 0.0, 0.0)
+        dot = abs(sum(a * b for a, b in zip(od.q, first.q)))  # the same attitude (q or -q)
+        assert dot > 1.0 - 1e-6 and abs(abs(od.q[0]) - abs(od.q[2])) < 1e-5  # pitch 90 deg: q = ±(c, 0, c, 0)
+        assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+        assert c.command(M.MAV_CMD_DO_SET_MODE, CUSTOM, 6, 0).result == M.MAV_RESULT_ACCEPTED
+        t_offboard = od.time_usec
+        z = []
+        for _ in range(80):  # motor off, surfaces neutral: it stays put until it is let go, then falls
+            od = _tick(c, [0.0, 0.0, 0.0, 0.0])
+            z.append((od.time_usec - t_offboard, od.z))
+        held = [dz for t, dz in z if t <= 190_000]
+        falling = [dz for t, dz in z if t >= 300_000]
+        assert all(v == first.z for v in held)
+        assert falling and falling[-1] > first.z + 0.05, "released: it drops with the motor off"
+        assert not loop.plant.held and any("released from the hang" in line for line in logs)

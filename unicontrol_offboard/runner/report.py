@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..airframe import AirframeError, load_airframe
 from ..missions.loader import Mission
 from ..missions.metrics import compute_metrics, lookup
 from .flight import FlightResult
@@ -28,6 +29,11 @@ def _clean(x):
 
 def build_report(mission: Mission, result: FlightResult, arrays: dict, extra: dict | None = None) -> dict:
     kind = next(s.kind for s in mission.segments if s.maneuver)
+    if arrays:
+        try:
+            arrays = {**arrays, "force_axis_b": load_airframe(mission.airframe).force_axis_b}
+        except (AirframeError, OSError):  # the report must not fail on the airframe file: no tilt metric then
+            pass
     metrics = compute_metrics(arrays, kind) if arrays else {"error": "no control step was logged"}
     criteria = []
     for c in mission.criteria:
