@@ -71,7 +71,8 @@ def _parser() -> argparse.ArgumentParser:
                    help="a software-Pixhawk parameter (COM_OF_LOSS_T, EST_*, ...) or a plant knob")
     p.add_argument("--initial", default="ground",
                    help="ground | air:ALT_M:SPEED_M_S (a fixed-wing below its trim speed hangs on its propeller; "
-                        "as a software Pixhawk the plant holds it there until 0.2 s into OFFBOARD)")
+                        "as a software Pixhawk the plant holds it there until 0.2 s into OFFBOARD, in hil mode "
+                        "nothing holds it)")
     p.add_argument("--physics-hz", type=float, default=1000.0)
     p.add_argument("--no-noise", action="store_true", help="sensors without noise")
     p.add_argument("--home", default="45.5048,-73.5772,30.0", help="LAT,LON,ALT_M of home")
@@ -257,6 +258,9 @@ def _run_hil(args, plant, stop, log) -> int:
                        allow_lockstep=args.hil.startswith("tcp:") and args.lockstep, heartbeat_s=1.0 if serial else 0.0,
                        log=log)
     log("hil channels: " + ",".join(channels))
+    if getattr(plant, "hanging", False):
+        log("warning: the fixed-wing starts hanging on its propeller, and as PX4's simulator nothing holds it there "
+            "(only the software Pixhawk mode does, until OFFBOARD): it falls from the first exchange")
     _announce({"mode": "hil", "airframe": args.airframe, "hil": transport.url,
                "hil_port": getattr(transport, "local_port", "")}, args.ready_file)
     write = _status_writer(args.quiet)

@@ -154,7 +154,9 @@ class Plant:
                   "ic/u-fps", "ic/v-fps", "ic/w-fps"):
             fdm[p] = 0.0
         self.hanging = False  # a fixed-wing air start below its trim speed hangs nose-up on its propeller
-        fdm["forces/hold-down"] = 0.0
+        fdm["forces/hold-down"] = 0.0  # (a restart lets go: the loop that holds a hang holds it again)
+        if getattr(self, "_raw", None) is not None:
+            self._raw.hold_specific_force(False)
         if self._init_kind == "ground":
             th = math.radians(self.info.defaults.get("params/ground-pitch-deg", 0.0))
             depth = max(-x * math.sin(th) + z * math.cos(th) for x, _y, z in self.info.contacts_body_m)
@@ -201,8 +203,11 @@ class Plant:
     def hold(self, on: bool) -> None:
         """Hold the aircraft where it is (JSBSim's ``forces/hold-down``: its accelerations are zero, so it keeps
         its position, attitude and — zero — velocity and rates) or let it go. Time, actuators and sensors run
-        on. The software Pixhawk holds a fixed-wing that starts hanging on its propeller until OFFBOARD."""
+        on; the accelerometer reads the hold's reaction to gravity (``RawReader.hold_specific_force``). The
+        software Pixhawk holds a fixed-wing that starts hanging on its propeller until OFFBOARD."""
         self._fdm["forces/hold-down"] = 1.0 if on else 0.0
+        self._raw.hold_specific_force(on)
+        self._truth_k = self._sample_k = -1  # what was read before no longer holds
 
     def set_actuators(self, controls: Sequence[float], armed: bool) -> None:
         """controls[i] -> output i: motors [0, 1] (0 idle .. 1 max speed), servos [-1, 1].

@@ -86,6 +86,20 @@ class RawReader:
         self._v = (g("velocities/v-north-fps"), g("velocities/v-east-fps"), g("velocities/v-down-fps"))
         self._u, self._rho, self._vt = g("velocities/u-aero-fps"), g("atmosphere/rho-slugs_ft3"), g("velocities/vt-fps")
         self._gear = (g("forces/fbx-gear-lbs"), g("forces/fby-gear-lbs"), g("forces/fbz-gear-lbs"))
+        self._a_nodes, self._grav = self._a, g("accelerations/gravity-ft_sec2")
+
+    def hold_specific_force(self, on: bool) -> None:
+        """While JSBSim holds the aircraft down (``forces/hold-down``) it zeroes the accelerations, and the
+        accelerometer property with them, as in free fall; held in place, an accelerometer reads what holds it:
+        minus gravity in the body, f_b = g (sin θ, −sin φ cos θ, −cos φ cos θ). ``on``: read that (the attitude
+        does not change while held); off: the JSBSim properties again."""
+        if not on:
+            self._a = self._a_nodes
+            return
+        phi, th, _ = self.euler()
+        gr = self._grav()
+        f = (gr * math.sin(th), -gr * math.sin(phi) * math.cos(th), -gr * math.cos(phi) * math.cos(th))
+        self._a = tuple((lambda v=v: v) for v in f)
 
     def imu(self):
         ax, ay, az = self._a

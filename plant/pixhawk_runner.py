@@ -29,7 +29,8 @@ Pacing (issue 3 §4):
   mode holds a hang (PX4's Hold is a fixed-wing loiter), so the prelude — streams, arming, the setpoint
   stream, the mode switch — would drop it out of the hang before the offboard controller takes over. This
   stands in for the pilot's hand (or a stand) at the start of a prop-hang; time, motor, servos and sensors
-  run as usual meanwhile.
+  run as usual meanwhile (the accelerometer reads the hand's reaction to gravity), and a vehicle that never
+  enters OFFBOARD stays held. In ``--mode hil`` (PX4's simulator) nothing holds it: the CLI warns.
 
 Speed in lockstep (``pipeline``, ``spin_s``):
 
@@ -53,6 +54,9 @@ import select
 import time
 
 from .link import InProcessLink
+from .pixhawk import MODES
+
+OFFBOARD_MODE = MODES["OFFBOARD"]
 
 _yield = getattr(os, "sched_yield", lambda: None)
 
@@ -103,7 +107,7 @@ class PixhawkLoop:
 
     def _hold_step(self) -> None:
         """A hanging start: let go ``HANG_RELEASE_S`` after the Pixhawk is armed in OFFBOARD (module docstring)."""
-        if not (self.px.armed and self.px.offboard_selected):
+        if not (self.px.armed and self.px.mode == OFFBOARD_MODE):  # flown, not only selected (a failsafe)
             self._release_at_us = None
             return
         now = self.plant.time_us

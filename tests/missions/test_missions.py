@@ -289,12 +289,31 @@ def test_tilt_error_metric_ignores_the_twist_about_the_thrust_axis():
     q = np.array([fr.qmul(qr, fr.q_from_euler(math.radians(12.0) * (1 < ti < 2), math.radians(5.0) * (2.5 < ti < 3.5),
                                               0.0)) for ti, qr in zip(t, q_ref)])
     log = {"t": t, "p_i": np.zeros((n, 3)), "p_ref": np.zeros((n, 3)), "q": q, "q_ref": q_ref,
-           "omega_b": np.zeros((n, 3)), "maneuver": np.ones(n, bool), "force_axis_b": (1.0, 0.0, 0.0)}
-    m = compute_metrics(log, "hover")
+           "omega_b": np.zeros((n, 3)), "maneuver": np.ones(n, bool)}
+    m = compute_metrics(log, "hover", force_axis_b=(1.0, 0.0, 0.0))
     assert m["max_tilt_error_deg"] == pytest.approx(5.0, abs=0.01)
     assert m["max_attitude_error_deg"] == pytest.approx(12.0, abs=0.01)
     # a quadrotor's thrust axis is -z: a pure yaw is no tilt either
-    log["force_axis_b"] = (0.0, 0.0, -1.0)
     log["q_ref"] = np.tile((1.0, 0.0, 0.0, 0.0), (n, 1))
     log["q"] = np.array([fr.q_from_euler(0.0, 0.0, math.radians(30.0) * (ti > 2)) for ti in t])
-    assert compute_metrics(log, "hover")["max_tilt_error_deg"] == pytest.approx(0.0, abs=1e-6)
+    assert compute_metrics(log, "hover", force_axis_b=(0.0, 0.0, -1.0))["max_tilt_error_deg"] == pytest.approx(0.0, abs=1e-6)
+    assert "max_tilt_error_deg" not in compute_metrics(log, "hover")
+
+
+def test_a_hover_after_a_holding_segment_keeps_its_heading_and_position():
+    # hover "settle" then hover "hang": the aircraft has twisted 6 deg about its thrust axis meanwhile; the second
+    # hover keeps the first's heading (and hold point), as the reference it was holding — no ratchet
+    from unicontrol_offboard.missions.segments import Segment
+    q0 = fr.q_from_euler(0.0, math.radians(89.9), 0.0)
+    first = Segment(kind="hover", name="settle", params={"duration_s": 1.0})
+    first.begin(SegmentContext(State(p_i=(1.0, 2.0, -30.0), q=q0), math.pi / 2))
+    twisted = fr.qmul(q0, fr.q_from_euler(math.radians(6.0), 0.0, 0.0))
+    second = Segment(kind="hover", name="hang", params={"duration_s": 1.0})
+    second.begin(first.context_after(State(p_i=(1.3, 2.1, -30.2), q=twisted)))
+    ref = second.reference(0.0, State(q=twisted))
+    assert math.degrees(fr.rotation_angle(fr.qmul(fr.qconj(first.q_hover), ref.q))) < 1e-6
+    assert ref.p_i == (1.0, 2.0, -30.0)
+    # without a holding segment before it, a hover takes the heading it finds
+    alone = Segment(kind="hover", name="hang", params={"duration_s": 1.0})
+    alone.begin(SegmentContext(State(q=twisted), math.pi / 2))
+    assert math.degrees(fr.rotation_angle(fr.qmul(fr.qconj(twisted), alone.reference(0.0, State(q=twisted)).q))) < 0.2

@@ -134,3 +134,26 @@ def test_any_attitude_gives_finite_forces_for_2_s(i):
             assert abs(sum(q * q for q in tr.q_nb) - 1.0) < 1e-9
     for strip in ("htail", "vtail", "wing_outer_left", "fuselage"):
         assert math.isfinite(f[f"aero/strip/{strip}/fx-N"]) and math.isfinite(f[f"aero/strip/{strip}/fn-N"])
+
+
+def test_held_in_a_hang_it_stays_put_and_its_accelerometer_reads_the_hold():
+    # JSBSim's hold-down zeroes the accelerations (free fall, to an accelerometer); held in place the
+    # accelerometer reads what holds it: +g along the nose pointing up. Let go, it moves (motor at 30 %: sinks)
+    p = Plant(PlantConfig(airframe="agile_fixed_wing", initial="air:30:0", sensor_noise=False))
+    assert p.hanging and not p.held
+    p.hold(True)
+    p.set_actuators([0.3, 0.0, 0.0, 0.0], True)
+    z0 = p.truth.pos_ned_m[2]
+    for _ in range(500):
+        p.step()
+    t = p.truth
+    assert p.held and t.pos_ned_m[2] == pytest.approx(z0, abs=1e-3) and max(map(abs, t.vel_ned_m_s)) < 1e-9
+    g = p.fdm["accelerations/gravity-ft_sec2"] * 0.3048
+    assert t.accel_b_m_s2 == pytest.approx((g, 0.0, 0.0), abs=1e-4)  # (pitch 90 deg - 1e-6 rad)
+    assert p.pop_sensors().accel_b_m_s2 == pytest.approx((g, 0.0, 0.0), abs=1e-4)
+    p.hold(False)
+    for _ in range(500):
+        p.step()
+    assert not p.held and p.truth.vel_ned_m_s[2] > 0.5 and p.truth.accel_b_m_s2[0] < 0.9 * g
+    p.reset()  # a restart lets go and reads the JSBSim accelerometer again
+    assert not p.held

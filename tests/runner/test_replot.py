@@ -13,6 +13,7 @@ import pytest
 
 from unicontrol_offboard.missions.metrics import compute_metrics
 from unicontrol_offboard.runner.csvlog import LogFormatError, read_log
+from unicontrol_offboard.runner.report import force_axis
 
 from .helpers import ROOT, env, read_report, run_fly, write_mission
 
@@ -34,7 +35,8 @@ def test_the_log_read_back_gives_the_reports_metrics(flown):
     outputs, arrays = read_log(flown / "flight.csv")
     assert outputs == ("motor1", "motor2", "motor3", "motor4")
     report = read_report(flown)
-    again = json.loads(json.dumps(compute_metrics(arrays, "hover"), allow_nan=True).replace("NaN", "null"))
+    metrics = compute_metrics(arrays, "hover", force_axis("quadrotor"))  # the CSV and the airframe's thrust axis
+    again = json.loads(json.dumps(metrics, allow_nan=True).replace("NaN", "null"))
     assert again == report["metrics"]
     assert arrays["maneuver"].any() and arrays["u"].shape == (len(arrays["t"]), 4)
 

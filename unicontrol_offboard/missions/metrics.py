@@ -6,7 +6,7 @@ reference attitude, wrapped to ±180°. The maneuver window is the span of the s
 quadrotor keeps falling for a moment after its flip ends); ``settled_*`` is the window from 2 s after the
 maneuver to the end. ``max_attitude_error_deg`` is the angle of the rotation from the reference attitude to the
 estimated one (any attitude: Euler roll and yaw are degenerate with the nose vertical, a hanging fixed-wing's);
-``max_tilt_error_deg`` (when the log names the airframe's ``force_axis_b``) the angle between the thrust axis and
+``max_tilt_error_deg`` (given the airframe's thrust axis ``force_axis_b``) the angle between the thrust axis and
 the reference's, whatever the rotation about it.
 """
 
@@ -15,6 +15,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from ..frames import to_inertial
 
 
 def euler_deg(q: np.ndarray) -> np.ndarray:
@@ -63,18 +65,10 @@ def roll_lag_s(t: np.ndarray, roll_deg: np.ndarray, roll_ref_deg: np.ndarray, ma
     return best_k * dt
 
 
-def _axis_inertial(q: np.ndarray, axis_b) -> np.ndarray:
-    """The body vector ``axis_b`` in NED for each quaternion row (body → NED, scalar first)."""
-    w, x, y, z = q[:, 0:1], q[:, 1:2], q[:, 2:3], q[:, 3:4]
-    v = np.asarray(axis_b, dtype=float)[None, :]
-    u = np.concatenate([x, y, z], axis=1)
-    t = 2.0 * np.cross(u, v)
-    return v + w * t + np.cross(u, t)
-
-
-def compute_metrics(log: dict, kind: str) -> dict:
+def compute_metrics(log: dict, kind: str, force_axis_b=None) -> dict:
     """``log``: arrays t (N), p_i (N,3), p_ref (N,3), q (N,4), q_ref (N,4), omega_b (N,3), maneuver (N bool).
-    ``kind``: the maneuver segment's kind (selects the kind-specific metrics)."""
+    ``kind``: the maneuver segment's kind (selects the kind-specific metrics). ``force_axis_b``: the airframe's
+    thrust axis in the body (Table 1), for ``max_tilt_error_deg`` (left out without it)."""
     t, p, p_ref, q, q_ref = log["t"], log["p_i"], log["p_ref"], log["q"], log["q_ref"]
     man = log["maneuver"].astype(bool)
     out: dict = {}
@@ -88,9 +82,9 @@ def compute_metrics(log: dict, kind: str) -> dict:
     out["max_euler_error_deg"] = _max3(err[i0:i1 + 1])
     dot = np.abs(np.einsum("ij,ij->i", q[i0:i1 + 1], q_ref[i0:i1 + 1]))  # |cos(angle / 2)|, either sign of q
     out["max_attitude_error_deg"] = float(np.degrees(2.0 * np.arccos(np.clip(dot, 0.0, 1.0))).max())
-    axis = log.get("force_axis_b")
-    if axis is not None:  # the thrust axis's angle from the reference's (the tilt, whatever the twist about it)
-        a_now, a_ref = _axis_inertial(q[i0:i1 + 1], axis), _axis_inertial(q_ref[i0:i1 + 1], axis)
+    if force_axis_b is not None:  # the thrust axis's angle from the reference's (the tilt, whatever the twist)
+        a_now = np.stack(to_inertial(q[i0:i1 + 1].T, force_axis_b), axis=1)  # (frames.py works on columns too)
+        a_ref = np.stack(to_inertial(q_ref[i0:i1 + 1].T, force_axis_b), axis=1)
         cos_t = np.clip(np.einsum("ij,ij->i", a_now, a_ref), -1.0, 1.0)
         out["max_tilt_error_deg"] = float(np.degrees(np.arccos(cos_t)).max())
     settled = t >= t1 + 2.0

@@ -41,6 +41,8 @@ class SegmentContext:
     hover_pitch_rad: float  # 0 for a quadrotor; 90° for a fixed-wing hanging on its propeller
     line: LineRef | None = None
     hold_position: Vec3 | None = None
+    hold_yaw_rad: float | None = None  # the heading a holding segment (hover, takeoff, flip) kept: a following
+    # hover keeps it too, as it keeps hold_position, instead of re-reading it from an attitude that has drifted
 
 
 def heading_of(q, hover_pitch_rad: float) -> float:
@@ -87,14 +89,17 @@ class Segment:
 
     def context_after(self, st: State) -> SegmentContext:
         return SegmentContext(st, self.ctx.hover_pitch_rad, getattr(self, "line", self.ctx.line),
-                              getattr(self, "hold", None))
+                              getattr(self, "hold", None), getattr(self, "yaw", None))
 
     # --- hover / hold ------------------------------------------------------------------------
     def _begin_hover(self) -> None:
         p = self.params.get("position_m")
         self.hold = tuple(p) if p is not None else (self.ctx.hold_position or self.p0)
         yaw = self.params.get("yaw_deg")
-        self.yaw = math.radians(yaw) if yaw is not None else self.heading0
+        if yaw is not None:
+            self.yaw = math.radians(yaw)
+        else:
+            self.yaw = self.ctx.hold_yaw_rad if self.ctx.hold_yaw_rad is not None else self.heading0
         self.q_hover = q_from_euler(0.0, self.ctx.hover_pitch_rad, self.yaw)
 
     def _ref_hover(self, t: float, st: State) -> Reference:

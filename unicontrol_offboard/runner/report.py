@@ -27,14 +27,19 @@ def _clean(x):
     return x
 
 
+def force_axis(airframe: str):
+    """The airframe's thrust axis (body), or None if its file cannot be read (the report must not fail on it:
+    the tilt metric is then left out)."""
+    try:
+        return load_airframe(airframe).force_axis_b
+    except (AirframeError, OSError):
+        return None
+
+
 def build_report(mission: Mission, result: FlightResult, arrays: dict, extra: dict | None = None) -> dict:
     kind = next(s.kind for s in mission.segments if s.maneuver)
-    if arrays:
-        try:
-            arrays = {**arrays, "force_axis_b": load_airframe(mission.airframe).force_axis_b}
-        except (AirframeError, OSError):  # the report must not fail on the airframe file: no tilt metric then
-            pass
-    metrics = compute_metrics(arrays, kind) if arrays else {"error": "no control step was logged"}
+    metrics = (compute_metrics(arrays, kind, force_axis(mission.airframe)) if arrays
+               else {"error": "no control step was logged"})
     criteria = []
     for c in mission.criteria:
         v = lookup(metrics, c.metric)
