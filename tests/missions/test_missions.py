@@ -296,7 +296,8 @@ def test_tilt_error_metric_ignores_the_twist_about_the_thrust_axis():
     # a quadrotor's thrust axis is -z: a pure yaw is no tilt either
     log["q_ref"] = np.tile((1.0, 0.0, 0.0, 0.0), (n, 1))
     log["q"] = np.array([fr.q_from_euler(0.0, 0.0, math.radians(30.0) * (ti > 2)) for ti in t])
-    assert compute_metrics(log, "hover", force_axis_b=(0.0, 0.0, -1.0))["max_tilt_error_deg"] == pytest.approx(0.0, abs=1e-6)
+    quad = compute_metrics(log, "hover", force_axis_b=(0.0, 0.0, -1.0))
+    assert quad["max_tilt_error_deg"] == pytest.approx(0.0, abs=1e-6)
     assert "max_tilt_error_deg" not in compute_metrics(log, "hover")
 
 
