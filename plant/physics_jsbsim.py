@@ -91,15 +91,14 @@ class RawReader:
     def hold_specific_force(self, on: bool) -> None:
         """While JSBSim holds the aircraft down (``forces/hold-down``) it zeroes the accelerations, and the
         accelerometer property with them, as in free fall; held in place, an accelerometer reads what holds it:
-        minus gravity in the body, f_b = g (sin θ, −sin φ cos θ, −cos φ cos θ). ``on``: read that (the attitude
-        does not change while held); off: the JSBSim properties again."""
+        minus gravity in the body, f_b = C_bi (0, 0, −g). ``on``: read that (the attitude does not change while
+        held); off: the JSBSim properties again."""
         if not on:
             self._a = self._a_nodes
             return
-        phi, th, _ = self.euler()
-        gr = self._grav()
-        f = (gr * math.sin(th), -gr * math.sin(phi) * math.cos(th), -gr * math.cos(phi) * math.cos(th))
-        self._a = tuple((lambda v=v: v) for v in f)
+        from plant.estimator import rotate_inverse  # the plant's own NED -> body rotation
+        f = rotate_inverse(euler_to_q(*self.euler()), (0.0, 0.0, -self._grav()))
+        self._a = tuple((lambda v=v: v) for v in f)  # ft/s^2, as the JSBSim nodes
 
     def imu(self):
         ax, ay, az = self._a
