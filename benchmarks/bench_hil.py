@@ -29,8 +29,8 @@ sys.path.insert(0, str(ROOT))
 
 from pymavlink.dialects.v20 import common as mavlink  # noqa: E402
 
-from plant.physics import Plant, PlantConfig  # noqa: E402
-from plant.pixhawk_runner import build_software_pixhawk  # noqa: E402
+from plant.physics.model import Plant, PlantConfig  # noqa: E402
+from plant.pixhawk.runner import build_software_pixhawk  # noqa: E402
 from tests.plant.mav_peer import Px4SimClient, start_plant, stop_plant  # noqa: E402
 
 M = mavlink

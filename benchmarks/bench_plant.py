@@ -22,7 +22,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from plant.physics import Plant, PlantConfig  # noqa: E402
+from plant.physics.model import Plant, PlantConfig  # noqa: E402
 
 HOVER = [0.4163] * 4
 

@@ -12,13 +12,13 @@ software Pixhawk.
 lockstep when PX4 asks for it) or ``--hil serial:DEVICE:BAUD`` (HITL, real time).
 
 ``--set NAME=VALUE`` sets a software-Pixhawk parameter when NAME is one (e.g. ``COM_OF_LOSS_T``,
-``EST_POS_NE_SD``; see plant/pixhawk_params.py), otherwise a plant parameter (model mismatch,
-sensor knobs: plant/params.py, plant/sensors.py).
+``EST_POS_NE_SD``; see plant/pixhawk/params.py), otherwise a plant parameter (model mismatch,
+sensor knobs: plant/physics/params.py, plant/sensors/models.py).
 
 ``--lockstep`` (default in pixhawk mode): real time until the first SET_ACTUATOR_CONTROL_TARGET,
 then one control period per actuator message (from the messages' control-clock stamps, else
 SIM_LOCKSTEP_DT = 5 ms), back to real time when the next one is 0.5 s late; ``--frozen-start``
-holds the world until the first one instead (bit-reproducible runs). See plant/pixhawk_runner.py.
+holds the world until the first one instead (bit-reproducible runs). See plant/pixhawk/runner.py.
 
 Starting it from another process on free ports: the parent binds its own UDP port (port 0) and
 passes ``--mavlink udpout:127.0.0.1:PORT``; the plant sends from a free port of its own and answers
@@ -42,8 +42,8 @@ import signal
 import sys
 import time
 
-from .pixhawk_params import PARAMS, READ_ONLY, SENSOR_MIRRORS
-from .transport import TransportError
+from plant.pixhawk.params import PARAMS, READ_ONLY, SENSOR_MIRRORS
+from plant.transport import TransportError
 
 PARAM_NAMES = {p.name for p in PARAMS}
 
@@ -157,7 +157,7 @@ def main(argv=None) -> int:
         return 2
     log = (lambda *a, **k: None) if args.quiet else (lambda text: print(text, file=sys.stderr, flush=True))
     try:
-        from .physics import Plant, PlantConfig, PlantModelError
+        from plant.physics.model import Plant, PlantConfig, PlantModelError
     except ImportError as e:
         print(f"unicontrol-plant: cannot load the physics: {e}", file=sys.stderr)
         return 2
@@ -196,7 +196,7 @@ def _status_writer(quiet: bool):
 
 
 def _run_pixhawk(args, plant, cfg, params, stop, log) -> int:
-    from .pixhawk_runner import build_software_pixhawk
+    from plant.pixhawk.runner import build_software_pixhawk
     gcs = None if args.gcs.lower() == "none" else args.gcs
     exchange_steps = max(1, int(round(args.exchange_ms * args.physics_hz / 1000.0)))
     loop = build_software_pixhawk(plant, cfg, mavlink_url=args.mavlink, gcs_url=gcs, lockstep=args.lockstep,
@@ -239,7 +239,7 @@ def hil_channels(plant) -> list[str]:
     mixer), each control surface reversed whose positive command gives a negative moment in the model
     (``pixhawk/surface[i]/sign``) — PX4 takes a positive servo command to mean a positive moment (roll right,
     nose up, nose right), as px4-jsbsim-bridge reverses JSBSim's surfaces."""
-    from .pixhawk_airframe import from_model
+    from plant.pixhawk.airframe import from_model
 
     af = from_model(plant.info)
     reversed_outputs = {s.output for s in af.surfaces if s.sign < 0}
@@ -247,9 +247,9 @@ def hil_channels(plant) -> list[str]:
 
 
 def _run_hil(args, plant, stop, log) -> int:
-    from .hil import HilBridge, run_hil
-    from .link import MavlinkLink
-    from .transport import open_transport
+    from plant.hil.bridge import HilBridge, run_hil
+    from plant.link import MavlinkLink
+    from plant.transport import open_transport
     transport = open_transport(args.hil)
     steps = max(1, int(round(args.hil_dt_ms * args.physics_hz / 1000.0)))
     channels = [c.strip() for c in args.hil_channels.split(",")] if args.hil_channels else hil_channels(plant)

@@ -13,7 +13,7 @@ conversions: it never imports ``unicontrol_offboard``).
   45.5 N, 73.6 W). Elsewhere a centred tilted dipole with the IGRF-13 epoch-2020 degree-1
   coefficients (g10 -29404.8, g11 -1450.9, h11 4652.5 nT) gives intensity and inclination within
   ~10-20 % / ~10 deg; its declination can be wrong by tens of degrees, so pass the mag_* knobs
-  (plant/params.py) for a precise field at another home.
+  (plant/physics/params.py) for a precise field at another home.
 """
 
 from __future__ import annotations

@@ -23,7 +23,7 @@ from typing import Callable
 from pymavlink.dialects.v20 import common as mavlink
 
 from mavcodec import frame_crc_ok, pack, unpack
-from .transport import Transport
+from plant.transport import Transport
 
 _MAP = mavlink.mavlink_map
 _V2_HEADER, _V1_HEADER = 10, 6

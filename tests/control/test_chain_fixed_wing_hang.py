@@ -10,7 +10,7 @@ and the mission's gains, not the trim."""
 
 import math
 
-from plant.physics import Plant, PlantConfig
+from plant.physics.model import Plant, PlantConfig
 from unicontrol_offboard import frames as fr
 from unicontrol_offboard.airframe import load_airframe
 from unicontrol_offboard.allocation import make_allocator

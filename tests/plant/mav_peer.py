@@ -197,8 +197,8 @@ def software_pixhawk(*, airframe: str = "quadrotor", seed: int = 7, initial: str
     """``(client, loop)``: the software Pixhawk (plant.pixhawk_runner) on a real JSBSim plant, its offboard link
     sending to a new :class:`MavClient` over loopback UDP, running in a thread; ``build_kwargs`` go to
     ``build_software_pixhawk`` (lockstep, params, pipeline, …)."""
-    from plant.physics import Plant, PlantConfig
-    from plant.pixhawk_runner import build_software_pixhawk
+    from plant.physics.model import Plant, PlantConfig
+    from plant.pixhawk.runner import build_software_pixhawk
 
     client = MavClient()
     cfg = PlantConfig(airframe=airframe, seed=seed, initial=initial)

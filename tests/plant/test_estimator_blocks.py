@@ -1,14 +1,14 @@
 """The estimator's error processes, computed a block ahead, against the model drawn tick by tick with
-``random.gauss`` (plant/estimator.py docstring), and its estimates read ahead of the truth (the lockstep
-pipeline's premise, plant/pixhawk_runner.py)."""
+``random.gauss`` (plant/pixhawk/estimator.py docstring), and its estimates read ahead of the truth (the lockstep
+pipeline's premise, plant/pixhawk/runner.py)."""
 
 from __future__ import annotations
 
 import math
 import random
 
-from plant.estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample
-from plant.estimator_errors import TICK_US, _normals
+from plant.pixhawk.estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample
+from plant.pixhawk.estimator_errors import TICK_US, _normals
 
 HOME = (45.5048, -73.5772, 30.0)
 

@@ -9,9 +9,9 @@ import threading
 import pytest
 from pymavlink.dialects.v20 import common as mavlink
 
-from plant.hil import ChannelMap, HilBridge, run_hil
+from plant.hil.bridge import ChannelMap, HilBridge, run_hil
 from plant.link import MavlinkLink
-from plant.physics import Plant, PlantConfig
+from plant.physics.model import Plant, PlantConfig
 from plant.transport import open_transport
 from tests.plant.mav_peer import Px4SimClient, isa_pressure_hpa, norm
 
@@ -73,7 +73,7 @@ def test_lockstep_exchange_at_rest_time_fields_and_units():
     assert not any(s.fields_updated & 0x80000000 for s in sensors)
     acc = [sum(s.xacc for s in sensors) / len(sensors), sum(s.yacc for s in sensors) / len(sensors),
            sum(s.zacc for s in sensors) / len(sensors)]
-    # FRD specific force; the tolerance is 3 sigma of the IMU turn-on bias (0.196 m/s^2, plant/sensors.py)
+    # FRD specific force; the tolerance is 3 sigma of the IMU turn-on bias (0.196 m/s^2, plant/sensors/models.py)
     assert abs(acc[0]) < 0.6 and abs(acc[1]) < 0.6 and abs(acc[2] + 9.81) < 0.6
     assert max(abs(s.xgyro) + abs(s.ygyro) + abs(s.zgyro) for s in sensors) < 0.5
     assert 0.25 < norm((sensors[-1].xmag, sensors[-1].ymag, sensors[-1].zmag)) < 0.7  # gauss

@@ -10,9 +10,9 @@ import time
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from plant.hil import HilBridge, run_hil
+from plant.hil.bridge import HilBridge, run_hil
 from plant.link import MavlinkLink
-from plant.physics import Plant, PlantConfig
+from plant.physics.model import Plant, PlantConfig
 from plant.transport import SerialTransport, TransportError, open_transport
 
 M = mavlink

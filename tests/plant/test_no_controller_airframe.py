@@ -1,7 +1,7 @@
 """The plant takes its own parameters from its JSBSim model, never from the controller's airframe files
 (airframes/*.toml): no plant module imports a TOML reader, and a software Pixhawk built and flown for
 each airframe — Hold and Land included — opens no airframes/*.toml (an audit hook on every ``open``).
-The figures it uses instead are the model's ``pixhawk/*`` properties (plant/pixhawk_airframe.py)."""
+The figures it uses instead are the model's ``pixhawk/*`` properties (plant/pixhawk/airframe.py)."""
 
 from __future__ import annotations
 
@@ -12,9 +12,9 @@ from pathlib import Path
 
 import pytest
 
-from plant.model_check import PlantModelError
-from plant.physics import MODEL_ROOT, Plant, PlantConfig
-from plant.pixhawk_airframe import from_model
+from plant.physics.model_check import PlantModelError
+from plant.physics.model import MODEL_ROOT, Plant, PlantConfig
+from plant.pixhawk.airframe import from_model
 from tests.plant.test_no_offboard_import import _imports
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -32,8 +32,8 @@ def test_flying_the_software_pixhawk_opens_no_airframe_toml():
 import json, sys
 opened = []
 sys.addaudithook(lambda event, args: opened.append(str(args[0])) if event == "open" and args else None)
-from plant.physics import Plant, PlantConfig
-from plant.pixhawk_runner import build_software_pixhawk
+from plant.physics.model import Plant, PlantConfig
+from plant.pixhawk.runner import build_software_pixhawk
 for af, initial in (("quadrotor", "air:5:0"), ("agile_fixed_wing", "air:30:9")):
     cfg = PlantConfig(airframe=af, initial=initial, seed=2)
     loop = build_software_pixhawk(Plant(cfg), cfg, mavlink_url=None, gcs_url=None, log=lambda s: None)
@@ -74,7 +74,7 @@ def test_airframe_help_names_the_jsbsim_files_the_plant_really_loads():
     import re
 
     from plant.cli import _parser
-    from plant.physics import AIRFRAMES
+    from plant.physics.model import AIRFRAMES
 
     action = next(a for a in _parser()._actions if "--airframe" in a.option_strings)
     assert "airframes/jsbsim/aircraft/NAME/NAME.xml" in action.help

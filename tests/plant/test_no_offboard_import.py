@@ -48,9 +48,10 @@ def test_the_scanner_sees_all_import_forms(tmp_path):
 
 
 def test_importing_every_plant_module_loads_no_offboard_module():
-    modules = sorted(f"plant.{m.name}" for m in pkgutil.iter_modules(plant.__path__)
-                     if not m.name.startswith("__"))  # __main__ would run the command line
-    assert {"plant.physics", "plant.sensors", "plant.wind", "plant.geo"} <= set(modules)
+    modules = sorted(m.name for m in pkgutil.walk_packages(plant.__path__, "plant.")
+                     if not m.name.endswith("__main__"))  # __main__ would run the command line
+    assert {"plant.physics.model", "plant.sensors.models", "plant.physics.wind", "plant.pixhawk.vehicle",
+            "plant.hil.bridge"} <= set(modules)
     code = ("import importlib, json, sys\n"
             f"mods = {modules!r}\n"
             "for m in mods:\n"

@@ -1,4 +1,4 @@
-"""The JSBSim plant (plant/physics.py) with real jsbsim: rest, hover, take-off, time, actuators,
+"""The JSBSim plant (plant/physics/model.py) with real jsbsim: rest, hover, take-off, time, actuators,
 reproducibility, knobs. The fixed-wing flight cases are in test_physics_fixed_wing.py."""
 
 from __future__ import annotations
@@ -8,8 +8,8 @@ import math
 import pytest
 
 from plant import geo
-from plant.params import PlantConfigError
-from plant.physics import Plant, PlantConfig
+from plant.physics.params import PlantConfigError
+from plant.physics.model import Plant, PlantConfig
 
 G = 9.80665
 KT, MASS, IDLE, MAX = 6.91e-8, 1.02, 3000.0, 10244.5   # Table 1/2 and the model's speed range

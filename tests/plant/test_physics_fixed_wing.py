@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from plant.physics import Plant, PlantConfig
-from plant.physics_trim import trim_level
+from plant.physics.model import Plant, PlantConfig
+from plant.physics.trim import trim_level
 
 G = 9.80665
 M = 0.45

@@ -7,8 +7,8 @@ import shutil
 
 import pytest
 
-from plant.model_check import PlantModelError, validate_model
-from plant.physics import MODEL_ROOT, Plant, PlantConfig
+from plant.physics.model_check import PlantModelError, validate_model
+from plant.physics.model import MODEL_ROOT, Plant, PlantConfig
 
 
 @pytest.fixture()

@@ -10,8 +10,8 @@ import time
 import pytest
 from pymavlink.dialects.v20 import common as mavlink
 
-from plant.physics import Plant, PlantConfig
-from plant.pixhawk_runner import build_software_pixhawk
+from plant.physics.model import Plant, PlantConfig
+from plant.pixhawk.runner import build_software_pixhawk
 from tests.plant.mav_peer import run_in_thread, software_pixhawk
 
 M = mavlink

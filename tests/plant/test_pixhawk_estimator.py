@@ -7,7 +7,8 @@ import statistics
 
 import pytest
 
-from plant.estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample, euler_from_q, quat_mul
+from plant.pixhawk.estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample
+from plant.rotations import euler_from_q, quat_mul
 
 HOME = (45.5048, -73.5772, 30.0)
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import math
 
-from plant.physics import Plant, PlantConfig
-from plant.pixhawk_runner import build_software_pixhawk
+from plant.physics.model import Plant, PlantConfig
+from plant.pixhawk.runner import build_software_pixhawk
 
 HOME_ALT = 30.0
 

@@ -1,4 +1,4 @@
-"""The lockstep pipeline (plant/pixhawk_runner.py): the estimate streams of a period's end go out at its
+"""The lockstep pipeline (plant/pixhawk/runner.py): the estimate streams of a period's end go out at its
 start, and everything on the wire is what the unpipelined loop sends, to the bit; the software Pixhawk
 honours SET_MESSAGE_INTERVAL -1 (stop) and 0 (default rate) per link, as PX4 does."""
 

@@ -1,4 +1,4 @@
-"""Sensors (plant/sensors.py), wind specs (plant/wind.py) and plant geodesy (plant/geo.py)."""
+"""Sensors (plant/sensors/models.py), wind specs (plant/physics/wind.py) and plant geodesy (plant/geo.py)."""
 
 from __future__ import annotations
 
@@ -7,9 +7,9 @@ import math
 import pytest
 
 from plant import geo
-from plant.physics import Plant, PlantConfig
-from plant.sensors import BARO_BITS, DIFF_PRESSURE_BIT, IMU_BITS, MAG_BITS
-from plant.wind import WindSpec, WindSpecError, parse_wind
+from plant.physics.model import Plant, PlantConfig
+from plant.sensors.models import BARO_BITS, DIFF_PRESSURE_BIT, IMU_BITS, MAG_BITS
+from plant.physics.wind import WindSpec, WindSpecError, parse_wind
 
 
 def test_wind_spec_grammar():

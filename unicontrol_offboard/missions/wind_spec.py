@@ -1,6 +1,6 @@
 """Checking a SIL wind spec (mission ``[sil] wind``, ``fly --wind``, ``sweep --wind``) before the plant starts.
 
-The plant owns the wind — grammar, meaning, JSBSim (``plant/wind.py``) — so the check is the plant's own
+The plant owns the wind — grammar, meaning, JSBSim (``plant/physics/wind.py``) — so the check is the plant's own
 parser, called here: a typo becomes a usage error that names the mission file and key (or ``--wind``)
 instead of a plant that exits at start-up. The dependency runs one way only, as the SIL launcher's
 (``runner/sil.py``) does: the controller never uses the plant's model of the world, and the plant never
@@ -9,7 +9,7 @@ imports this package. ``plant.wind`` is pure Python (math, dataclasses): importi
 
 from __future__ import annotations
 
-from plant.wind import WindSpecError, parse_wind
+from plant.physics.wind import WindSpecError, parse_wind
 
 __all__ = ["WindSpecError", "check_wind_spec"]
 

@@ -32,7 +32,7 @@ def loc(r, unit="M"):
 
 def outputs_xml() -> str:
     s = ['<?xml version="1.0"?>\n<!--\n  PX4 output channel map of the unicontrol agile fixed-wing: Motor1 (propeller), Servo1 (aileron),\n'
-         '  Servo2 (elevator), Servo3 (rudder). Contract with plant/physics.py as in quadrotor_outputs.xml:\n'
+         '  Servo2 (elevator), Servo3 (rudder). Contract with plant/physics/model.py as in quadrotor_outputs.xml:\n'
          '  component i of channel "px4_outputs" is output i, named by its PX4 output function, reads\n'
          '  hil/control[i]. Servo sign convention (Table 1 d vectors): +aileron = right wing lift up /\n'
          '  left down (rolls left), +elevator = tail force up (pitches nose down), +rudder = tail force\n'
@@ -176,7 +176,7 @@ def contact(name, kind, r, k, c):
             f'      <damping_coeff unit="N/M/SEC"> {c:g} </damping_coeff>\n    </contact>\n')
 
 
-# What the software Pixhawk takes from this model for itself (plant/pixhawk_airframe.py): the vehicle type
+# What the software Pixhawk takes from this model for itself (plant/pixhawk/airframe.py): the vehicle type
 # and, for its Hold/Land controller, which outputs are throttle and surfaces and the body axis and sign of the
 # moment each surface makes for a positive command (the servo sign convention of outputs_xml: +aileron rolls
 # left, +elevator pitches nose down, +rudder yaws nose left: all negative about their axes).
@@ -186,7 +186,7 @@ PIXHAWK_SURFACES = [(1, 0, -1), (2, 1, -1), (3, 2, -1)]  # (output, axis 0 roll 
 
 
 def pixhawk_xml() -> str:
-    s = ['  <!-- What the software Pixhawk takes from this model for itself (plant/pixhawk_airframe.py), never from\n'
+    s = ['  <!-- What the software Pixhawk takes from this model for itself (plant/pixhawk/airframe.py), never from\n'
          '       the controller\'s airframes/*.toml: MAV_TYPE, and for its Hold/Land controller the throttle\n'
          '       output and, per surface, its output, the body axis it moves (0 roll, 1 pitch, 2 yaw) and the\n'
          '       sign of its moment for a positive command (servo convention of agile_fixed_wing_outputs.xml). -->\n'

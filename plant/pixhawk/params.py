@@ -52,7 +52,7 @@ PARAMS: tuple[ParamDef, ...] = (
     ParamDef("SIM_LOCKSTEP_DT", REAL32, 5.0, 1.0, 100.0,
              "Lockstep: simulation ms per actuator message when its time_usec gives no period"),
     ParamDef("SIM_SENS_NOISE", INT32, 1, 0, 1, "Sensor noise on (set at start, read only)"),
-    # the plant's sensor knobs, read only here: set them at start with --set (plant/sensors.py names)
+    # the plant's sensor knobs, read only here: set them at start with --set (plant/sensors/models.py names)
     ParamDef("SIM_GYRO_ND", REAL32, 1.8665e-4, 0.0, 1.0, "gyro_noise_density [rad/s/sqrt(Hz)] (read only)"),
     ParamDef("SIM_ACC_ND", REAL32, 1.86e-3, 0.0, 10.0, "accel_noise_density [m/s^2/sqrt(Hz)] (read only)"),
     ParamDef("SIM_MAG_ND", REAL32, 4e-4, 0.0, 1.0, "mag_noise_density [gauss/sqrt(Hz)] (read only)"),
@@ -153,7 +153,7 @@ class ParamStore:
 
 def estimator_config(p: "ParamStore"):
     """The EST_* parameters as a :class:`plant.estimator.EstimatorConfig`."""
-    from .estimator import EstimatorConfig
+    from plant.pixhawk.estimator import EstimatorConfig
     return EstimatorConfig(
         enabled=bool(p.get_int("EST_ERR_EN")), delay_s=p["EST_DELAY"] * 1e-3,
         pos_ne_sd_m=p["EST_POS_NE_SD"], pos_d_sd_m=p["EST_POS_D_SD"], pos_tau_s=p["EST_POS_TAU"],

@@ -40,13 +40,13 @@ from dataclasses import dataclass, fields
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from . import pixhawk_streams as streams
-from .estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample
+from plant.pixhawk import streams as streams
+from plant.pixhawk.estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample
 from mavcodec import constructor
-from .pixhawk_commands import CommandHandler
-from .pixhawk_airframe import PixhawkAirframe
-from .pixhawk_nav import LandDetector, make_nav
-from .pixhawk_params import (OBL_DISABLED, OBL_HOLD, OBL_LOCKDOWN, OBL_RETURN, OBL_TERMINATE, ParamStore,
+from plant.pixhawk.commands import CommandHandler
+from plant.pixhawk.airframe import PixhawkAirframe
+from plant.pixhawk.nav import LandDetector, make_nav
+from plant.pixhawk.params import (OBL_DISABLED, OBL_HOLD, OBL_LOCKDOWN, OBL_RETURN, OBL_TERMINATE, ParamStore,
                              estimator_config)
 
 M = mavlink

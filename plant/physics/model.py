@@ -18,7 +18,7 @@ see airframes/jsbsim/README.md for the models, their sources, trims and control 
 
 PlantConfig: ``airframe`` quadrotor | agile_fixed_wing; ``physics_hz`` (50..20000, JSBSim dt);
 ``seed`` (one numpy SeedSequence -> sensors, gusts, JSBSim's turbulence seed); ``sets`` mismatch
-and sensor knobs (plant/params.py); ``wind`` spec (plant/wind.py); ``initial`` "ground" (settled
+and sensor knobs (plant/physics/params.py); ``wind`` spec (plant/physics/wind.py); ``initial`` "ground" (settled
 on the contacts for 0.6 s before t = 0) or "air:ALT_M:SPEED_M_S" (ALT above home, flying north;
 the fixed-wing starts in its level trim at SPEED, or hanging nose-up on its propeller when SPEED
 < 3 m/s; ``plant.trim`` holds the trim); home point; ``sensor_noise``; ``model_root``.
@@ -40,16 +40,17 @@ from typing import Mapping, Sequence
 import numpy as np
 
 from plant import geo
-from plant.model_check import ModelInfo, PlantModelError, validate_model
-from plant.params import MASS_BALANCE_KNOBS, PlantConfigError, apply_property_knobs, split_sets
-from plant.physics_jsbsim import FT, RawReader, euler_to_q, load_fdm, parse_initial, patched_model_root
-from plant.sensors import GpsFix, SensorConfig, SensorModel, SensorSample
-from plant.wind import WindDriver, WindSpecError, parse_wind
+from plant.physics.model_check import ModelInfo, PlantModelError, validate_model
+from plant.physics.params import MASS_BALANCE_KNOBS, PlantConfigError, apply_property_knobs, split_sets
+from plant.physics.jsbsim_io import FT, RawReader, load_fdm, parse_initial, patched_model_root
+from plant.rotations import euler_to_q
+from plant.sensors.models import GpsFix, SensorConfig, SensorModel, SensorSample
+from plant.physics.wind import WindDriver, WindSpecError, parse_wind
 
 __all__ = ["Plant", "PlantConfig", "Truth", "PlantModelError", "PlantConfigError", "SensorSample",
            "GpsFix", "MODEL_ROOT", "AIRFRAMES"]
 
-MODEL_ROOT = Path(__file__).resolve().parents[1] / "airframes" / "jsbsim"
+MODEL_ROOT = Path(__file__).resolve().parents[2] / "airframes" / "jsbsim"
 AIRFRAMES = ("quadrotor", "agile_fixed_wing")
 SETTLE_S = 0.6          # ground start: seconds of settling on the contacts before t = 0
 
@@ -166,7 +167,7 @@ class Plant:
             fdm["ic/h-agl-ft"] = self._init_alt / FT
             th, a, b, v = 0.0, 0.0, 0.0, self._init_speed
             if cfg.airframe == "agile_fixed_wing":
-                from plant.physics_trim import initial_trim
+                from plant.physics.trim import initial_trim
                 self.trim = initial_trim(self, v)
                 if self.trim is not None:
                     th = a = self.trim.alpha_rad

@@ -24,8 +24,8 @@ import math
 
 import numpy as np
 
-from .estimator import euler_from_q, quat_mul
-from .pixhawk_airframe import PixhawkAirframe
+from plant.rotations import euler_from_q, quat_mul
+from plant.pixhawk.airframe import PixhawkAirframe
 
 G = 9.80665
 

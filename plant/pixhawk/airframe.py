@@ -23,7 +23,7 @@ fixed wing
 ``pixhawk/surface[i]/sign``           sign of the moment of a positive command about that axis
 ====================================  =========================================================
 
-These are the autopilot's nominal figures: the plant's mismatch knobs (plant/params.py) change the
+These are the autopilot's nominal figures: the plant's mismatch knobs (plant/physics/params.py) change the
 physics, not them — as a real vehicle differs from its autopilot's configuration. A missing or bad
 entry is a :class:`plant.model_check.PlantModelError` naming the aircraft file and the property.
 """
@@ -32,7 +32,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .model_check import ModelInfo, PlantModelError
+from plant.physics.model_check import ModelInfo, PlantModelError
 
 MULTICOPTER_TYPES = frozenset({2, 3, 13, 14, 15, 29, 35})  # quad, coaxial, hexa, octo, tri, dodeca, deca
 FIXED_WING_TYPES = frozenset({1})
@@ -77,7 +77,7 @@ def from_model(info: ModelInfo) -> PixhawkAirframe:
     def get(key: str, positive: bool = False) -> float:
         if key not in d:
             raise PlantModelError(where, f"missing <property value=...>{key}</property> (what the software "
-                                         f"Pixhawk needs: see plant/pixhawk_airframe.py)")
+                                         f"Pixhawk needs: see plant/pixhawk/airframe.py)")
         v = d[key]
         if positive and not v > 0.0:
             raise PlantModelError(where, f"{key} must be > 0, not {v:g}")

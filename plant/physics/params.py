@@ -3,7 +3,7 @@
 The controller believes the airframe files (airframes/*.toml); these knobs make the plant differ
 from that belief the way a real aircraft differs from its model. Model knobs change the JSBSim
 model (``params/*`` properties, or the mass balance, which JSBSim only reads from XML, so the
-plant loads a patched copy); sensor knobs go to plant/sensors.py.
+plant loads a patched copy); sensor knobs go to plant/sensors/models.py.
 
 Model knobs (both airframes unless marked):
   thrust_scale        x thrust coefficient                        params/thrust-scale
@@ -22,7 +22,7 @@ Model knobs (both airframes unless marked):
   inertia_scale       x Ixx, Iyy, Izz                             mass_balance/ixx.. (patched XML)
   cg_x_m, cg_y_m, cg_z_m  CG offset from the nominal, body FRD, m mass_balance CG (patched XML)
 
-Sensor knobs (see plant/sensors.py ``SensorConfig`` for units and defaults): every field name of
+Sensor knobs (see plant/sensors/models.py ``SensorConfig`` for units and defaults): every field name of
 ``SensorConfig``, e.g. gyro_noise_density, accel_bias_sigma, gps_delay_s, mag_declination_deg.
 """
 
@@ -80,7 +80,7 @@ MASS_BALANCE_KNOBS = ("mass_kg", "inertia_scale", "cg_x_m", "cg_y_m", "cg_z_m")
 
 
 def _sensor_knob_names() -> tuple[str, ...]:
-    from plant.sensors import SensorConfig
+    from plant.sensors.models import SensorConfig
     return tuple(f.name for f in fields(SensorConfig))
 
 
@@ -126,7 +126,7 @@ def apply_property_knobs(fdm, airframe: str, knobs: Mapping[str, float]) -> None
 
 def patch_mass_balance(root_el, knobs: Mapping[str, float], file: str) -> None:
     """Apply mass/inertia/CG knobs to a parsed aircraft XML (ElementTree root) in place."""
-    from plant.model_check import PlantModelError, length_to_m
+    from plant.physics.model_check import PlantModelError, length_to_m
     mb = root_el.find("mass_balance")
     if mb is None:
         raise PlantModelError(file, "no <mass_balance> to apply mass/inertia knobs to")

@@ -18,8 +18,8 @@ import math
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from . import pixhawk_streams as streams
-from .pixhawk_params import INT32, ParamError, decode_value
+from plant.pixhawk import streams as streams
+from plant.pixhawk.params import INT32, ParamError, decode_value
 
 M = mavlink
 FORCE_MAGIC = 21196

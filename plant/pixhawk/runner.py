@@ -53,8 +53,8 @@ import os
 import select
 import time
 
-from .link import InProcessLink
-from .pixhawk import MODES
+from plant.link import InProcessLink
+from plant.pixhawk.vehicle import MODES
 
 OFFBOARD_MODE = MODES["OFFBOARD"]
 
@@ -253,16 +253,16 @@ def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.
     The software Pixhawk's estimate is truth + error, so it needs no IMU at the physics rate: the CLI
     exchanges once per control period (5 physics steps at 1 kHz), which removes most of the per-step
     message cost. A lockstep period must then be a whole number of exchanges."""
-    from .hil import HilBridge
-    from .link import MavlinkLink
-    from .pixhawk import SoftwarePixhawk
-    from .pixhawk_airframe import from_model
-    from .pixhawk_streams import GCS_DEFAULT_HZ, ONBOARD_DEFAULT_HZ
-    from .transport import open_transport
+    from plant.hil.bridge import HilBridge
+    from plant.link import MavlinkLink
+    from plant.pixhawk.vehicle import SoftwarePixhawk
+    from plant.pixhawk.airframe import from_model
+    from plant.pixhawk.streams import GCS_DEFAULT_HZ, ONBOARD_DEFAULT_HZ
+    from plant.transport import open_transport
 
-    from .pixhawk_params import sensor_mirrors
+    from plant.pixhawk.params import sensor_mirrors
     af = from_model(plant.info)  # the autopilot's own figures, from the plant's JSBSim model
-    # the plant's sensor knobs as read-only parameters (plant._sensor_cfg: plant/physics.py)
+    # the plant's sensor knobs as read-only parameters (plant._sensor_cfg: plant/physics/model.py)
     params = {**sensor_mirrors(getattr(plant, "_sensor_cfg", None)), **(params or {})}
     bridge_end, px_end = InProcessLink.pair()
     bridge = HilBridge(plant, bridge_end, steps_per_exchange=exchange_steps, log=log)

@@ -1,6 +1,6 @@
-"""JSBSim access for plant/physics.py: loading a validated model with JSBSim's log captured,
+"""JSBSim access for plant/physics/model.py: loading a validated model with JSBSim's log captured,
 the mass-balance patch for the mass/inertia/CG knobs, cached property readers in SI units, and
-the small conversions (Z-Y-X Euler -> q_nb, the ``initial`` string)."""
+the string of the ``initial`` condition (the rotations are plant/rotations.py)."""
 
 from __future__ import annotations
 
@@ -14,8 +14,9 @@ from typing import Mapping
 os.environ.setdefault("JSBSIM_DEBUG", "0")  # no banner / startup chatter
 import jsbsim  # noqa: E402
 
-from plant.model_check import ModelInfo, PlantModelError, check_properties  # noqa: E402
-from plant.params import PlantConfigError, patch_mass_balance  # noqa: E402
+from plant.physics.model_check import ModelInfo, PlantModelError, check_properties  # noqa: E402
+from plant.physics.params import PlantConfigError, patch_mass_balance  # noqa: E402
+from plant.rotations import euler_to_q, rotate_inverse  # noqa: E402
 
 FT = 0.3048
 
@@ -33,15 +34,6 @@ def parse_initial(text: str) -> tuple[str, float, float]:
     except ValueError:
         pass
     raise PlantConfigError(f"initial {text!r}: expected 'ground' or 'air:ALT_M:SPEED_M_S' (ALT > 0)")
-
-
-def euler_to_q(phi: float, th: float, psi: float) -> tuple[float, float, float, float]:
-    """Z-Y-X Euler angles -> q_nb (Hamilton, scalar first, body -> NED)."""
-    cf, sf = math.cos(0.5 * phi), math.sin(0.5 * phi)
-    ct, st = math.cos(0.5 * th), math.sin(0.5 * th)
-    cp, sp = math.cos(0.5 * psi), math.sin(0.5 * psi)
-    return (cf * ct * cp + sf * st * sp, sf * ct * cp - cf * st * sp,
-            cf * st * cp + sf * ct * sp, cf * ct * sp - sf * st * cp)
 
 
 class _CaptureLogger(jsbsim.FGLogger):
@@ -96,7 +88,6 @@ class RawReader:
         if not on:
             self._a = self._a_nodes
             return
-        from plant.estimator import rotate_inverse  # the plant's own NED -> body rotation
         f = rotate_inverse(euler_to_q(*self.euler()), (0.0, 0.0, -self._grav()))
         self._a = tuple((lambda v=v: v) for v in f)  # ft/s^2, as the JSBSim nodes
 

@@ -60,7 +60,8 @@ import random
 from collections import deque
 from dataclasses import dataclass, field
 
-from .estimator_errors import TICK_US, ErrorProcesses
+from plant.pixhawk.estimator_errors import TICK_US, ErrorProcesses
+from plant.rotations import euler_from_q, quat_from_rotvec, quat_mul, rotate_inverse
 
 _MAX_SAMPLES = 4096  # truth samples kept at most (the latency needs a few; time that stands still adds more)
 SMOOTH_TAU_S = 1.0  # position blend time constant (module docstring, "Position resolution")
@@ -118,56 +119,12 @@ class Estimate:
         return euler_from_q(self.q_nb)
 
 
-def quat_mul(a, b):
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return (aw * bw - ax * bx - ay * by - az * bz,
-            aw * bx + ax * bw + ay * bz - az * by,
-            aw * by - ax * bz + ay * bw + az * bx,
-            aw * bz + ax * by - ay * bx + az * bw)
-
-
-def quat_from_rotvec(v):
-    ang = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-    if ang < 1e-12:
-        return (1.0, 0.5 * v[0], 0.5 * v[1], 0.5 * v[2])
-    s = math.sin(0.5 * ang) / ang
-    return (math.cos(0.5 * ang), v[0] * s, v[1] * s, v[2] * s)
-
-
-def rotate_inverse(q, v):
-    """Rotate a NED vector into the body frame (q rotates body to NED)."""
-    w, x, y, z = q
-    return _rotate((w, -x, -y, -z), v)
-
-
-def rotate(q, v):
-    return _rotate(q, v)
-
-
-def _rotate(q, v):
-    w, x, y, z = q
-    vx, vy, vz = v
-    # t = 2 q_vec × v ; v' = v + w t + q_vec × t
-    tx, ty, tz = 2 * (y * vz - z * vy), 2 * (z * vx - x * vz), 2 * (x * vy - y * vx)
-    return (vx + w * tx + (y * tz - z * ty), vy + w * ty + (z * tx - x * tz), vz + w * tz + (x * ty - y * tx))
-
-
-def euler_from_q(q):
-    """ZYX (yaw, pitch, roll) Euler angles of q_nb, as PX4's ATTITUDE message: (roll, pitch, yaw)."""
-    w, x, y, z = q
-    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
-    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
-    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
-    return roll, pitch, yaw
-
-
 class LocalTangent:
     """Geodetic <-> local NED about an origin: the plant's own tangent plane (:class:`plant.geo.LocalFrame`,
     WGS-84 radii at the origin), so estimate and truth use the same local frame."""
 
     def __init__(self, lat0_deg: float, lon0_deg: float, alt0_m: float):
-        from .geo import LocalFrame
+        from plant.geo import LocalFrame
         self.lat0, self.lon0, self.alt0 = float(lat0_deg), float(lon0_deg), float(alt0_m)
         self._frame = LocalFrame(lat0_deg, lon0_deg, alt0_m)
         self.to_ned = self._frame.ned_from_geodetic

@@ -1,4 +1,4 @@
-"""The estimator's error processes (plant/estimator.py), advanced together once per 4 ms tick and computed a
+"""The estimator's error processes (plant/pixhawk/estimator.py), advanced together once per 4 ms tick and computed a
 block of ticks ahead: they do not depend on the truth, so the estimate at a later time is known as soon as
 the truth sample it stands for is.
 
