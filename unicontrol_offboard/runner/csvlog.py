@@ -1,4 +1,5 @@
-"""The control-rate CSV log of a flight (one row per control step) and its in-memory arrays."""
+"""The control-rate CSV log of a flight (one row per control step) and its in-memory arrays. The columns and how
+a step's record fills them are ``record.py``'s."""
 
 from __future__ import annotations
 
@@ -9,21 +10,9 @@ from pathlib import Path
 
 import numpy as np
 
+from .record import StepRecord, columns, row_of
 
-def columns(output_names: tuple[str, ...]) -> list[str]:
-    cols = ["t_s", "dt_s", "segment", "phase", "maneuver",
-            "p_n_m", "p_e_m", "p_d_m", "v_x_m_s", "v_y_m_s", "v_z_m_s", "q0", "q1", "q2", "q3",
-            "w_x_rad_s", "w_y_rad_s", "w_z_rad_s",
-            "ref_p_n_m", "ref_p_e_m", "ref_p_d_m", "ref_q0", "ref_q1", "ref_q2", "ref_q3",
-            "ref_v_x_m_s", "ref_v_y_m_s", "ref_v_z_m_s", "ref_w_x_rad_s", "ref_w_y_rad_s", "ref_w_z_rad_s",
-            "position_control", "aug_q0", "aug_q1", "aug_q2", "aug_q3",
-            "theta_x_rad", "theta_y_rad", "theta_z_rad", "e_x_rad", "e_y_rad", "e_z_rad",
-            "f_c_n", "m_c_x_nm", "m_c_y_nm", "m_c_z_nm",
-            "achieved_f_n", "achieved_m_x_nm", "achieved_m_y_nm", "achieved_m_z_nm", "saturated",
-            "line_heading_deg", "line_cross_m", "latency_us"]
-    for n in output_names:
-        cols += [f"act_{n}", f"u_{n}", f"sat_{n}"]
-    return cols
+__all__ = ["FlightLog", "LogFormatError", "arrays_from_rows", "columns", "read_log"]
 
 
 class FlightLog:
@@ -58,7 +47,12 @@ class FlightLog:
             self._buf = io.StringIO()
             self._line_writer = csv.writer(self._buf)
 
+    def write(self, record: StepRecord) -> None:
+        """One control step's record, written by name (:func:`record.row_of`)."""
+        self.append(row_of(record))
+
     def append(self, row: list) -> None:
+        """One row of values in :attr:`cols` order."""
         self.rows.append(row)
         if self._file is None:
             return

@@ -1,13 +1,10 @@
 """Fly a mission over a MAVLink session: event-driven, one control step per new state.
 
-Each new state runs controller → allocation → send (Sect. 3–4), so the same loop runs in lockstep SIL and
-on hardware. dt comes from the states' own timestamps. Failsafes:
-
-* no new state for longer than ``state_timeout_s`` (default 100 ms) → stop commanding, abort;
-* a non-finite value anywhere (state, controller, allocation) → send the safe output (motors idle,
-  surfaces neutral), abort;
-* SIGINT/SIGTERM → leave offboard, flush and close the logs (the caller's ``finally``); exit status
-  128 + signal: 130 for SIGINT, 143 for SIGTERM (:class:`Terminated`).
+The loop only moves data: a new state from the link goes to the control step (step.py: reference, controller,
+allocation — Sect. 3–4), its actuator signals to the link, its record to the log (csvlog.py) and the status line;
+the failsafes (failsafes.py) decide when to stop. The same loop runs in lockstep SIL and on hardware; dt comes
+from the states' own timestamps. On SIGINT/SIGTERM the caller's ``finally`` leaves offboard and flushes and
+closes the logs; exit status 128 + signal: 130 for SIGINT, 143 for SIGTERM (:class:`Terminated`).
 """
 
 from __future__ import annotations
@@ -18,13 +15,15 @@ import time
 from dataclasses import dataclass, field
 
 from ..airframe import Airframe
-from ..allocation import make_allocator
-from ..control import NonFiniteInputError, UnifiedController
 from ..frames import qconj, qmul, rotation_angle
-from ..link.px4 import MAIN_OFFBOARD
 from ..missions.loader import Mission
-from ..missions.segments import SegmentContext
 from .csvlog import FlightLog
+from .failsafes import left_offboard, non_finite, over_time, state_gap
+from .record import StepRecord
+from .step import Command, ControlStep, MissionDone, NonFinite
+
+__all__ = ["FlightAborted", "FlightResult", "StatusLine", "Terminated", "fly_mission", "interrupt_exit",
+           "status_text"]
 
 
 class Terminated(KeyboardInterrupt):
@@ -61,11 +60,6 @@ class FlightResult:
     dt_s: list = field(default_factory=list)
 
 
-def safe_output(airframe: Airframe) -> tuple[float, ...]:
-    """Motors at idle (0), surfaces neutral (0): what the link sends when something is wrong."""
-    return tuple(0.0 for _ in airframe.outputs)
-
-
 class StatusLine:
     """One live status line on a terminal; on a pipe only the segment changes are printed."""
 
@@ -95,99 +89,65 @@ def fly_mission(link, mission: Mission, airframe: Airframe, log: FlightLog, *, s
     """Run the mission's segments on ``link`` (a connected, armed session in OFFBOARD). Returns when the
     last segment is done, or raises :class:`FlightAborted` (the partial result is in ``exc.result``)."""
     status = status or StatusLine()
-    ctl = UnifiedController(airframe, gains=airframe.gains.with_values(**mission.gains))
-    base_gains = ctl.gains
-    alloc = make_allocator(airframe)
-    safe = safe_output(airframe)
-    segs = mission.segments
-    hover_pitch = math.pi / 2 if airframe.force_axis_b[0] > 0.5 else 0.0
-    res = FlightResult(False, None, 0.0, 0.0, 0)
+    step = ControlStep(mission, airframe)
+    result = FlightResult(False, None, 0.0, 0.0, 0)
     wall0 = time.perf_counter()
-    t_first = t_prev = None
-    k = -1
-    seg = None
-    seg_t0 = 0.0
-    last_heading = 0.0
-
-    def begin(i: int, st, ctx: SegmentContext | None):
-        nonlocal seg, seg_t0, k
-        k, seg, seg_t0 = i, segs[i], st.time_s
-        seg.begin(ctx or SegmentContext(st, hover_pitch))
-        ctl.gains = base_gains.with_values(**seg.gains) if seg.gains else base_gains
-        status.event(f"[{st.time_s - t_first:7.2f} s] segment {i + 1}/{len(segs)}: {seg.name} ({seg.kind})")
-
     try:
         while True:
-            ev = link.wait_state(timeout_s=mission.state_timeout_s)
-            if ev is None:
-                raise FlightAborted(f"state stream gap: no new state for {mission.state_timeout_s * 1000:.0f} ms")
-            st = ev.state
-            v = link.vehicle
-            if v.main_mode != MAIN_OFFBOARD or not v.armed:
-                # a pilot took over, a failsafe flies the vehicle, or it disarmed: stop commanding at once
-                # (streaming on would also hand a PX4 back to OFFBOARD as soon as its failsafe clears)
-                raise FlightAborted(f"the vehicle left OFFBOARD: now {v.mode}" + ("" if v.armed else ", disarmed"))
-            if t_first is None:  # the first state is acted on at once (a lockstep plant waits for us)
-                t_first = st.time_s
-                t_prev = st.time_s - 1.0 / mission.control_rate_hz
-                begin(0, st, None)
-            dt = st.time_s - t_prev
-            if dt <= 0.0:
-                continue  # a repeated or reordered sample: nothing new to act on
-            t_prev = st.time_s
-            t_seg = st.time_s - seg_t0
-            while seg.done(t_seg, st):
-                if k + 1 >= len(segs):
-                    res.completed = True
-                    return res
-                ctx = seg.context_after(st)
-                begin(k + 1, st, ctx)
-                t_seg = 0.0
-            ref = seg.reference(t_seg, st)
-            try:
-                out = ctl.update(st, ref, dt)
-                a = alloc.allocate(out.f_c, out.m_c, st.v_b, dt)
-                u = a.normalized
-                if not all(math.isfinite(x) for x in u):
-                    raise NonFiniteInputError(f"allocation produced a non-finite output {u!r}")
-            except NonFiniteInputError as exc:
-                link.send_actuators(safe)
-                raise FlightAborted(f"non-finite value: {exc}") from None
-            sent_ns = link.send_actuators(u)
-            lat_us = (sent_ns - ev.arrival_ns) / 1000.0
-            line = getattr(seg, "line", None)
-            cross = math.nan
-            if line is not None:
-                last_heading = math.degrees(line.heading_rad)
-                cross = line.project(st.p_i)[2]  # from the line itself, whatever p_ref is (capture.py)
-            t_rel = st.time_s - t_first
-            row = [round(t_rel, 6), dt, k, seg.phase or seg.kind, int(seg.maneuver),
-                   *st.p_i, *st.v_b, *st.q, *st.omega_b, *ref.p_i, *ref.q, *ref.v_r, *ref.omega_r,
-                   int(ref.position_control), *out.q_ref_aug, *out.theta, *out.e_b, out.f_c, *out.m_c,
-                   a.achieved_force, *a.achieved_moment, int(a.saturated), last_heading, cross, round(lat_us, 1)]
-            for phys, norm, sat in zip(a.signals, u, a.saturated_flags):
-                row += [phys, norm, int(sat)]
-            log.append(row)
-            res.latencies_us.append(lat_us)  # counted once logged: the report's steps are the CSV's rows
-            res.dt_s.append(dt)
-            res.steps += 1
-            res.sim_time_s = t_rel
-            res.wall_time_s = time.perf_counter() - wall0
-            if status.tty:
-                perr = math.dist(st.p_i, ref.p_i)
-                aerr = math.degrees(rotation_angle(qmul(qconj(st.q), ref.q)))
-                rtf = res.sim_time_s / res.wall_time_s if res.wall_time_s > 0 else 0.0
-                status.update(f"{seg.name:<10} {seg.phase or seg.kind:<9} t={t_rel:6.2f}s  pos err {perr:5.2f} m  "
-                              f"att err {aerr:6.1f}°  {rtf:5.1f}× real time")
-            if t_rel > max_sim_time_s:
-                raise FlightAborted(f"mission exceeded {max_sim_time_s:.0f} s of flight")
+            event = link.wait_state(timeout_s=mission.state_timeout_s)
+            _abort_if(state_gap(event, mission.state_timeout_s))
+            _abort_if(left_offboard(link.vehicle))
+            outcome = step.update(event.state.time_s, event.state)
+            for started in outcome.started:
+                status.event(f"[{started.t_s:7.2f} s] segment {started.index + 1}/{started.count}: "
+                             f"{started.name} ({started.kind})")
+            if isinstance(outcome, Command):
+                sent_ns = link.send_actuators(outcome.signals)
+                record = outcome.record
+                record.latency_us = (sent_ns - event.arrival_ns) / 1000.0
+                log.write(record)
+                _count(result, record, wall0)  # once logged: the report's steps are the CSV's rows
+                if status.tty:
+                    status.update(status_text(step, record, result))
+                _abort_if(over_time(record.t_s, max_sim_time_s))
+            elif isinstance(outcome, MissionDone):
+                result.completed = True
+                return result
+            elif isinstance(outcome, NonFinite):
+                link.send_actuators(outcome.signals)
+                raise FlightAborted(non_finite(outcome.reason))
+            # Stale: a repeated or reordered sample, nothing new to act on
     except FlightAborted as exc:
-        res.abort_reason = exc.reason
-        exc.result = res
+        result.abort_reason = exc.reason
+        exc.result = result
         raise
     except KeyboardInterrupt as exc:  # SIGINT, or SIGTERM turned into one by the CLI: keep what was flown
-        res.abort_reason = f"interrupted ({interrupt_exit(exc)[0]})"
-        exc.result = res
+        result.abort_reason = f"interrupted ({interrupt_exit(exc)[0]})"
+        exc.result = result
         raise
     finally:
-        res.wall_time_s = time.perf_counter() - wall0
+        result.wall_time_s = time.perf_counter() - wall0
+
+
+def _abort_if(reason: str | None) -> None:
+    if reason is not None:
+        raise FlightAborted(reason)
+
+
+def _count(result: FlightResult, record: StepRecord, wall0: float) -> None:
+    result.latencies_us.append(record.latency_us)
+    result.dt_s.append(record.dt_s)
+    result.steps += 1
+    result.sim_time_s = record.t_s
+    result.wall_time_s = time.perf_counter() - wall0
+
+
+def status_text(step: ControlStep, record: StepRecord, result: FlightResult) -> str:
+    """The live status line: segment, phase, flight time, position and attitude errors, real-time factor."""
+    st, ref = record.state, record.reference
+    position_error_m = math.dist(st.p_i, ref.p_i)
+    attitude_error_deg = math.degrees(rotation_angle(qmul(qconj(st.q), ref.q)))
+    rtf = result.sim_time_s / result.wall_time_s if result.wall_time_s > 0 else 0.0
+    name = step.sequence.segments[record.segment].name
+    return (f"{name:<10} {record.phase:<9} t={record.t_s:6.2f}s  pos err {position_error_m:5.2f} m  "
+            f"att err {attitude_error_deg:6.1f}°  {rtf:5.1f}× real time")

@@ -14,7 +14,8 @@ from ..link.errors import LinkError, VehicleTimeout
 from ..link.session import Session
 from ..missions.loader import Mission
 from .csvlog import FlightLog
-from .flight import FlightAborted, FlightResult, StatusLine, fly_mission, interrupt_exit, safe_output
+from .flight import FlightAborted, FlightResult, StatusLine, fly_mission, interrupt_exit
+from .step import safe_output
 from .report import build_report, summary_table, write_report
 from .sil import SilPlant
 
