@@ -31,7 +31,7 @@ def test_missions_load(name):
 @pytest.mark.parametrize("name,airborne", [("quad_hover", False), ("quad_hover_wind", False),
                                            ("quad_rolling_flip_case1", True), ("fw_aggressive_turnaround", True)])
 def test_which_missions_start_in_the_air(name, airborne):
-    """`fly --connect` refuses an airborne-start mission on a grounded vehicle (runner/session_flow.py)."""
+    """`fly --connect` refuses an airborne-start mission on a grounded vehicle (runner/preflight.py)."""
     assert load_mission(name).starts_in_the_air is airborne
 
 

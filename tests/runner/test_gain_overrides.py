@@ -92,7 +92,7 @@ def test_gains_outside_sect_3_4_are_warned_about_before_arming():
     of Sect. 3.4 fails for that segment (a warning: the condition is sufficient, not necessary); the mission's
     own gains meet every condition, so its flights warn about nothing."""
     from unicontrol_offboard.airframe import load_airframe
-    from unicontrol_offboard.runner.session_flow import gain_warnings
+    from unicontrol_offboard.runner.preflight import gain_warnings
 
     m = load_mission("quad_hover")
     af = load_airframe(m.airframe)
