@@ -220,6 +220,11 @@ BASE = (MISSIONS_DIR / "quad_rolling_flip_case1.toml").read_text()
     (lambda s: s.replace("[[segment]]", "[[segment]", 1), "<syntax>"),
     (lambda s: s.replace('kind = "rolling_flip"', 'kind = "rolling_flip"\ngains = { K_pd = -0.1 }'),
      "segment[1].gains.K_pd"),
+    # values of the wrong shape are named too (they raised TypeError before)
+    (lambda s: s.replace('kind = "rolling_flip"', 'kind = ["rolling_flip"]'), "segment[1].kind"),
+    (lambda s: s.replace('kind = "rolling_flip"', 'kind = { a = 1 }'), "segment[1].kind"),
+    (lambda s: "criterion = 3\n" + s.split("[[criterion]]")[0], "criterion"),
+    (lambda s: 'criterion = "max"\n' + s.split("[[criterion]]")[0], "criterion"),
 ])
 def test_bad_mission_names_file_and_key(tmp_path, mutate, key):
     p = write(tmp_path, mutate(BASE))
@@ -234,6 +239,7 @@ TURN = (MISSIONS_DIR / "fw_aggressive_turnaround.toml").read_text()
 @pytest.mark.parametrize("line, problem", [
     ('roll_out_direction = "left"', 'expected "shortest" or "positive" or "negative"'),
     ("roll_out_direction = -1", 'expected "shortest"'),
+    ('roll_out_direction = ["positive"]', 'expected "shortest"'),
     ("roll_out_lead_deg = 180.0", "(0, 180)"),
     ("roll_out_lead_deg = 0", "(0, 180)"),
 ])

@@ -159,6 +159,23 @@ def shipped_missions(directory: Path = MISSIONS_DIR) -> list[Path]:
 
 
 def load_mission(name_or_path: str | Path) -> Mission:
+    """A mission by name (``missions/NAME.toml``) or path, validated: each section by its own function below.
+    Raises :class:`MissionError` naming the file and the key."""
+    p, data = _read(name_or_path)
+    for k in data:
+        if k not in ("mission", "gains", "sil", "segment", "criterion"):
+            raise MissionError(p, k, "unknown key")
+    m, af = _mission_table(p, data)
+    return Mission(name=m["name"], airframe=af.name, description=str(m.get("description", "")),
+                   control_rate_hz=_number_in(p, m, "control_rate_hz", 200.0, 10.0, 1000.0),
+                   state_timeout_s=_number_in(p, m, "state_timeout_s", 0.1, 0.005, 10.0),
+                   sil=_sil_options(p, data.get("sil", {})), segments=_segments(p, data.get("segment")),
+                   criteria=_criteria(p, data.get("criterion", [])), gains=_gains(data.get("gains", {}), p, "gains"),
+                   path=str(p))  # the sections are checked in this order: the first error is the one raised
+
+
+def _read(name_or_path: str | Path) -> tuple[Path, dict]:
+    """The mission file's path and its TOML tables."""
     p = Path(name_or_path)
     by_name = p.suffix != ".toml"
     if by_name:
@@ -167,14 +184,15 @@ def load_mission(name_or_path: str | Path) -> Mission:
         known = ", ".join(m.stem for m in shipped_missions()) if by_name else ""
         raise MissionError(p, "<file>", "no such mission file" + (f" (missions: {known})" if known else ""))
     try:
-        data = tomllib.loads(p.read_text(encoding="utf-8"))
+        return p, tomllib.loads(p.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise MissionError(p, "<syntax>", str(exc)) from None
     except UnicodeDecodeError as exc:
         raise MissionError(p, "<file>", f"not UTF-8 text ({exc.reason})") from None
-    for k in data:
-        if k not in ("mission", "gains", "sil", "segment", "criterion"):
-            raise MissionError(p, k, "unknown key")
+
+
+def _mission_table(p: Path, data: dict):
+    """The ``[mission]`` table and the airframe it names (loaded: a bad airframe is this mission's error)."""
     m = data.get("mission")
     if not isinstance(m, dict):
         raise MissionError(p, "mission", "missing [mission] table")
@@ -185,23 +203,30 @@ def load_mission(name_or_path: str | Path) -> Mission:
         if not isinstance(m.get(k), str):
             raise MissionError(p, f"mission.{k}", "missing or not a string")
     try:
-        af = load_airframe(m["airframe"])
+        return m, load_airframe(m["airframe"])
     except AirframeError as exc:
         raise MissionError(p, "mission.airframe", str(exc)) from None
-    rate = m.get("control_rate_hz", 200.0)
-    if not _num(rate) or not 10.0 <= rate <= 1000.0:
-        raise MissionError(p, "mission.control_rate_hz", "expected a number in [10, 1000]")
-    timeout = m.get("state_timeout_s", 0.1)
-    if not _num(timeout) or not 0.005 <= timeout <= 10.0:
-        raise MissionError(p, "mission.state_timeout_s", "expected a number in [0.005, 10]")
 
-    sil_d = data.get("sil", {})
+
+def _number_in(p: Path, m: dict, k: str, default: float, lo: float, hi: float) -> float:
+    v = m.get(k, default)
+    if not _num(v) or not lo <= v <= hi:
+        raise MissionError(p, f"mission.{k}", f"expected a number in [{lo:g}, {hi:g}]")
+    return float(v)
+
+
+SIL_TYPES = {"seed": int, "wind": str, "initial": str, "sensor_noise": bool, "physics_hz": (int, float),
+             "plant_set": dict}
+
+
+def _sil_options(p: Path, sil_d) -> SilOptions:
+    """``[sil]``: the embedded plant's options; the wind spec is checked with the plant's own grammar (simspec),
+    so a typo is refused here, not by a plant that exits at start."""
     if not isinstance(sil_d, dict):
         raise MissionError(p, "sil", "expected a table")
     sil_kw = {}
     for k, v in sil_d.items():
-        typ = {"seed": int, "wind": str, "initial": str, "sensor_noise": bool, "physics_hz": (int, float),
-               "plant_set": dict}.get(k)
+        typ = SIL_TYPES.get(k)
         if typ is None:
             raise MissionError(p, f"sil.{k}", "unknown key")
         if not isinstance(v, typ) or (typ is int and isinstance(v, bool)):
@@ -209,64 +234,76 @@ def load_mission(name_or_path: str | Path) -> Mission:
         sil_kw[k] = float(v) if k == "physics_hz" else v
     if "wind" in sil_kw:
         try:
-            check_wind_spec(sil_kw["wind"])  # the plant's grammar: refused here, not by a plant that exits at start
+            check_wind_spec(sil_kw["wind"])
         except WindSpecError as exc:
             raise MissionError(p, "sil.wind", str(exc)) from None
-    sil = SilOptions(**sil_kw)
+    return SilOptions(**sil_kw)
 
-    segs_d = data.get("segment")
+
+SEGMENT_COMMON = ("kind", "name", "maneuver", "position_control", "gains")  # keys every segment kind may have
+
+
+def _segments(p: Path, segs_d) -> list[Segment]:
+    """``[[segment]]``: at least one, and at least one marked ``maneuver = true`` (the metrics window)."""
     if not isinstance(segs_d, list) or not segs_d:
         raise MissionError(p, "segment", "a mission needs at least one [[segment]]")
-    segments = []
-    for i, s in enumerate(segs_d):
-        key = f"segment[{i}]"
-        if not isinstance(s, dict):
-            raise MissionError(p, key, "expected a table")
-        kind = s.get("kind")
-        if kind not in SEGMENT_KINDS:
-            raise MissionError(p, f"{key}.kind", f"expected one of {', '.join(SEGMENT_KINDS)}")
-        allowed = set(SEGMENT_KINDS[kind]) | set(SEGMENT_OPTIONAL[kind]) | {"kind", "name", "maneuver",
-                                                                           "position_control", "gains"}
-        for k in s:
-            if k not in allowed:
-                raise MissionError(p, f"{key}.{k}", f"unknown key for a {kind} segment")
-        for k in SEGMENT_KINDS[kind]:
-            if k not in s:
-                raise MissionError(p, f"{key}.{k}", "missing")
-        params = {}
-        for k, v in s.items():
-            if k in ("kind", "name", "maneuver", "position_control", "gains"):
-                continue
-            if k == "position_m":
-                if not (isinstance(v, list) and len(v) == 3 and all(map(_num, v))):
-                    raise MissionError(p, f"{key}.{k}", "expected 3 numbers (NED, m)")
-            elif k == "origin":
-                if v not in ("start", "previous"):
-                    raise MissionError(p, f"{key}.{k}", "expected \"start\" or \"previous\"")
-            elif k == "roll_out_direction":
-                if v not in ROLL_OUT_SIGNS:
-                    raise MissionError(p, f"{key}.{k}", "expected " + " or ".join(f'"{d}"' for d in ROLL_OUT_SIGNS))
-            elif k == "roll_out_lead_deg" and not (_num(v) and 0.0 < v < 180.0):
-                raise MissionError(p, f"{key}.{k}", "expected a number of degrees in (0, 180)")
-            elif not _num(v) or not math.isfinite(v):
-                raise MissionError(p, f"{key}.{k}", "expected a number")
-            elif k.endswith(("_s", "_m", "rate_deg_s", "s2", "_m_s")) and k not in ("roll_rate_deg_s",) and v < 0:
-                raise MissionError(p, f"{key}.{k}", "must not be negative")
-            params[k] = v
-        for k in ("maneuver", "position_control"):
-            if k in s and not isinstance(s[k], bool):
-                raise MissionError(p, f"{key}.{k}", "expected true or false")
-        if kind == "rolling_flip" and not (params["max_rate_deg_s"] > 0 and params["acceleration_deg_s2"] > 0):
-            raise MissionError(p, f"{key}.max_rate_deg_s", "rates must be positive")
-        segments.append(Segment(kind=kind, name=str(s.get("name", kind)), params=params,
-                                position_control=s.get("position_control", True),
-                                maneuver=s.get("maneuver", False),
-                                gains=_gains(s.get("gains", {}), p, f"{key}.gains")))
+    segments = [_segment(p, f"segment[{i}]", s) for i, s in enumerate(segs_d)]
     if not any(s.maneuver for s in segments):
         raise MissionError(p, "segment", "no segment is marked maneuver = true (the metrics window)")
+    return segments
 
+
+def _segment(p: Path, key: str, s) -> Segment:
+    if not isinstance(s, dict):
+        raise MissionError(p, key, "expected a table")
+    kind = s.get("kind")
+    if not isinstance(kind, str) or kind not in SEGMENT_KINDS:
+        raise MissionError(p, f"{key}.kind", f"expected one of {', '.join(SEGMENT_KINDS)}")
+    allowed = set(SEGMENT_KINDS[kind]) | set(SEGMENT_OPTIONAL[kind]) | set(SEGMENT_COMMON)
+    for k in s:
+        if k not in allowed:
+            raise MissionError(p, f"{key}.{k}", f"unknown key for a {kind} segment")
+    for k in SEGMENT_KINDS[kind]:
+        if k not in s:
+            raise MissionError(p, f"{key}.{k}", "missing")
+    params = {k: _segment_param(p, f"{key}.{k}", k, v) for k, v in s.items() if k not in SEGMENT_COMMON}
+    for k in ("maneuver", "position_control"):
+        if k in s and not isinstance(s[k], bool):
+            raise MissionError(p, f"{key}.{k}", "expected true or false")
+    if kind == "rolling_flip" and not (params["max_rate_deg_s"] > 0 and params["acceleration_deg_s2"] > 0):
+        raise MissionError(p, f"{key}.max_rate_deg_s", "rates must be positive")
+    return Segment(kind=kind, name=str(s.get("name", kind)), params=params,
+                   position_control=s.get("position_control", True), maneuver=s.get("maneuver", False),
+                   gains=_gains(s.get("gains", {}), p, f"{key}.gains"))
+
+
+def _segment_param(p: Path, key: str, k: str, v):
+    """One parameter of a segment, checked by its name: the few that are not plain numbers, then the units that
+    cannot be negative (durations, distances, speeds, rates)."""
+    if k == "position_m":
+        if not (isinstance(v, list) and len(v) == 3 and all(map(_num, v))):
+            raise MissionError(p, key, "expected 3 numbers (NED, m)")
+    elif k == "origin":
+        if not isinstance(v, str) or v not in ("start", "previous"):
+            raise MissionError(p, key, "expected \"start\" or \"previous\"")
+    elif k == "roll_out_direction":
+        if not isinstance(v, str) or v not in ROLL_OUT_SIGNS:
+            raise MissionError(p, key, "expected " + " or ".join(f'"{d}"' for d in ROLL_OUT_SIGNS))
+    elif k == "roll_out_lead_deg" and not (_num(v) and 0.0 < v < 180.0):
+        raise MissionError(p, key, "expected a number of degrees in (0, 180)")
+    elif not _num(v) or not math.isfinite(v):
+        raise MissionError(p, key, "expected a number")
+    elif k.endswith(("_s", "_m", "rate_deg_s", "s2", "_m_s")) and k not in ("roll_rate_deg_s",) and v < 0:
+        raise MissionError(p, key, "must not be negative")
+    return v
+
+
+def _criteria(p: Path, crits_d) -> list[Criterion]:
+    """``[[criterion]]``: a metric and exactly one limit, ``max = N`` or ``min = N``."""
+    if not isinstance(crits_d, list):
+        raise MissionError(p, "criterion", "expected [[criterion]] tables")
     crits = []
-    for i, c in enumerate(data.get("criterion", [])):
+    for i, c in enumerate(crits_d):
         key = f"criterion[{i}]"
         if not isinstance(c, dict) or not isinstance(c.get("metric"), str):
             raise MissionError(p, f"{key}.metric", "missing or not a string")
@@ -277,8 +314,4 @@ def load_mission(name_or_path: str | Path) -> Mission:
             if k not in ("metric", "max", "min", "name"):
                 raise MissionError(p, f"{key}.{k}", "unknown key")
         crits.append(Criterion(c["metric"], float(c[comps[0]]), comps[0], str(c.get("name", c["metric"]))))
-
-    return Mission(name=m["name"], airframe=af.name, description=str(m.get("description", "")),
-                   control_rate_hz=float(rate), state_timeout_s=float(timeout),
-                   gains=_gains(data.get("gains", {}), p, "gains"), sil=sil, segments=segments,
-                   criteria=crits, path=str(p))
+    return crits
