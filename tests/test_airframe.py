@@ -62,6 +62,25 @@ def test_bad_file_names_file_and_key(tmp_path, mutate, key):
     assert str(p) in str(ei.value)
 
 
+FW = (AIRFRAMES_DIR / "agile_fixed_wing.toml").read_text()
+
+
+@pytest.mark.parametrize("mutate, key", [  # arrays of tables of the wrong shape (a TypeError before)
+    (lambda s: "rotor = 4\n" + s.replace("[[rotor]]", "[old_rotor]"), "rotor"),
+    (lambda s: "surface = 2.5\n" + s.replace("[[surface]]", "[[old_surface]]").replace("[[surface.force]]",
+                                                                                       "[[old_surface.force]]"),
+     "surface"),
+    (lambda s: s.replace("[[surface]]\n", "[[surface]]\nforce = true\n", 1).replace("[[surface.force]]",
+                                                                                      "[[surface.lift]]", 2),
+     "surface[0].force"),
+])
+def test_an_array_of_tables_of_the_wrong_shape_names_its_key(tmp_path, mutate, key):
+    p = write(tmp_path, mutate(FW))
+    with pytest.raises(AirframeError) as ei:
+        load_airframe(p)
+    assert ei.value.key == key and "expected an array of tables" in ei.value.problem, str(ei.value)
+
+
 def test_unknown_airframe_lists_known():
     with pytest.raises(AirframeError, match="quadrotor"):
         load_airframe("no_such_airframe")

@@ -235,6 +235,13 @@ class _Table:
         self.used.add(k)
         return self.data[k]
 
+    def tables(self, k: str, default: Any = ...) -> list:
+        """An array of tables (``[[k]]``); each item is then read as a :class:`_Table`."""
+        v = self.raw(k, default)
+        if not isinstance(v, list):
+            raise AirframeError(self.path, self.key(k), f"expected an array of tables [[{k}]], got {type(v).__name__}")
+        return v
+
     def sub(self, k: str) -> "_Table":
         return _Table(self.raw(k), self.path, self.key(k))
 
@@ -346,15 +353,43 @@ def load_airframe(name_or_path: str | Path) -> Airframe:
 
 
 def _parse(data: dict, path: Path) -> Airframe:
+    """The file's tables, one function per section, read in this order (the first error is the one raised);
+    then no table or key may be left unread."""
     root = _Table(data, path, "")
-    meta = root.sub("airframe")
+    name, kind, description, mav_type = _meta(root.sub("airframe"))
+    mass, inertia, tw, f_axis, tilt_deg = _body(root.sub("body"), kind)
+    rotors = _rotors(root, path)
+    prop = _propeller(root, rotors, tw * mass * GRAVITY_M_S2)
+    surfaces = _surfaces(root, path, {r.name for r in rotors})
+    flapper = _flapper(root.sub("flapper")) if root.has("flapper") else None
+    fc_max = _fc_max(path, prop, len(rotors), flapper)
+    outputs, norm = _outputs(root.sub("outputs"), rotors, surfaces, flapper)
+    gains = _gains(root.sub("gains"))
+    aero = _aero(root.sub("aero"))
+    root.done()
+    return Airframe(
+        name=name, kind=kind, description=description, mav_type=mav_type, mass_kg=mass,
+        inertia_kg_m2=inertia, force_axis_b=f_axis, thrust_to_weight=tw, fc_max_n=fc_max,
+        rotors=rotors, surfaces=surfaces, propeller=prop, flapper=flapper,
+        outputs=outputs, motor_normalization=norm, gains=gains, aero=aero,
+        tilt_deg=tilt_deg, source_path=str(path),
+    )
+
+
+def _meta(meta: _Table) -> tuple[str, str, str, int]:
+    """``[airframe]``: name, kind, description, MAVLink vehicle type."""
     name = meta.string("name")
     kind = meta.string("kind", choices=KINDS)
     description = meta.string("description")
     mav_type = meta.integer("mav_type", 0, 255)
     meta.done()
+    return name, kind, description, mav_type
 
-    body = root.sub("body")
+
+def _body(body: _Table, kind: str):
+    """``[body]``: mass, inertia (symmetric, positive diagonal), thrust:weight (Table 2) and the force axis f̂_b —
+    for a tilt-wing, from its default tilt γ (Table 1: [cos γ, 0, −sin γ])."""
+    path = body.path
     mass = body.param("mass", "kg", lo=1e-3, hi=5000.0)
     inertia = body.param("inertia", "kg m^2", "mat3", lo=-1e4, hi=1e4)
     for i in range(3):
@@ -368,13 +403,17 @@ def _parse(data: dict, path: Path) -> Airframe:
     if kind == "tilt_wing":
         tilt_deg = body.param("tilt", "deg", lo=0.0, hi=90.0)
         g = math.radians(tilt_deg)
-        f_axis = (math.cos(g), 0.0, -math.sin(g))  # Table 1: [cos γ, 0, −sin γ]
+        f_axis = (math.cos(g), 0.0, -math.sin(g))
     else:
         f_axis = _unit_vector(body.param("force_axis", "-", "vec3", lo=-1, hi=1), path, "body.force_axis.value")
     body.done()
+    return mass, inertia, tw, f_axis, tilt_deg
 
+
+def _rotors(root: _Table, path: Path) -> tuple[Rotor, ...]:
+    """``[[rotor]]``: position, spin direction (Eq. 58b's sign) and PX4 output function of each."""
     rotors: list[Rotor] = []
-    for i, r in enumerate(root.raw("rotor", [])):
+    for i, r in enumerate(root.tables("rotor", [])):
         t = _Table(r, path, f"rotor[{i}]")
         rotors.append(Rotor(
             name=t.string("name"),
@@ -385,35 +424,42 @@ def _parse(data: dict, path: Path) -> Airframe:
         if rotors[-1].spin == 0:
             raise AirframeError(path, f"rotor[{i}].spin", "must be +1 or -1")
         t.done()
+    return tuple(rotors)
 
-    prop = None
-    if root.has("propeller"):
-        t = root.sub("propeller")
-        radius = t.param("radius", "m", lo=0.01, hi=10.0)
-        k_t_poly = t.param("k_t", "N/RPM^2", "list", lo=-1.0, hi=1.0)
-        k_q_poly = t.param("k_q", "N m/RPM^2", "list", lo=-1.0, hi=1.0)
-        idle = t.param("idle_speed", "RPM", lo=0.0, hi=1e5)
-        j_max = t.param("j_max", "-", lo=0.0, hi=2.0)
-        t.done()
-        if not rotors:
-            raise AirframeError(path, "rotor", "a [propeller] needs at least one [[rotor]]")
-        if not _poly(k_t_poly, 0.0) > 0.0:
-            raise AirframeError(path, "propeller.k_t.value", "k_t(J=0) must be positive")
-        # Table 2 thrust:weight → maximum static thrust per rotor → maximum speed.
-        t_max = tw * mass * GRAVITY_M_S2 / len(rotors)
-        max_rpm = math.sqrt(t_max / _poly(k_t_poly, 0.0))
-        if not idle < max_rpm:
-            raise AirframeError(path, "propeller.idle_speed.value", f"{idle} ≥ maximum speed {max_rpm:.0f} RPM")
-        prop = Propeller(radius, k_t_poly, k_q_poly, idle, max_rpm, j_max)
-    elif rotors:
-        raise AirframeError(path, "propeller", "missing (the airframe has rotors)")
 
-    rotor_names = {r.name for r in rotors}
+def _propeller(root: _Table, rotors: tuple[Rotor, ...], max_thrust_n: float) -> Propeller | None:
+    """``[propeller]`` (needed exactly when there are rotors): k_t(J), k_q(J) (Eq. 58), idle speed, the J bound of
+    Sect. 4.1.1; the maximum speed follows from Table 2's thrust:weight (``max_thrust_n``, shared by the rotors)."""
+    path = root.path
+    if not root.has("propeller"):
+        if rotors:
+            raise AirframeError(path, "propeller", "missing (the airframe has rotors)")
+        return None
+    t = root.sub("propeller")
+    radius = t.param("radius", "m", lo=0.01, hi=10.0)
+    k_t_poly = t.param("k_t", "N/RPM^2", "list", lo=-1.0, hi=1.0)
+    k_q_poly = t.param("k_q", "N m/RPM^2", "list", lo=-1.0, hi=1.0)
+    idle = t.param("idle_speed", "RPM", lo=0.0, hi=1e5)
+    j_max = t.param("j_max", "-", lo=0.0, hi=2.0)
+    t.done()
+    if not rotors:
+        raise AirframeError(path, "rotor", "a [propeller] needs at least one [[rotor]]")
+    if not _poly(k_t_poly, 0.0) > 0.0:
+        raise AirframeError(path, "propeller.k_t.value", "k_t(J=0) must be positive")
+    max_rpm = math.sqrt(max_thrust_n / len(rotors) / _poly(k_t_poly, 0.0))
+    if not idle < max_rpm:
+        raise AirframeError(path, "propeller.idle_speed.value", f"{idle} ≥ maximum speed {max_rpm:.0f} RPM")
+    return Propeller(radius, k_t_poly, k_q_poly, idle, max_rpm, j_max)
+
+
+def _surfaces(root: _Table, path: Path, rotor_names: set[str]) -> tuple[Surface, ...]:
+    """``[[surface]]``: c (Eq. 60), the forces it makes (where, which way), its deflection limit and the rotor
+    whose slipstream washes it (Eq. 61)."""
     surfaces: list[Surface] = []
-    for i, s in enumerate(root.raw("surface", [])):
+    for i, s in enumerate(root.tables("surface", [])):
         t = _Table(s, path, f"surface[{i}]")
         forces = []
-        for k, f in enumerate(t.raw("force")):
+        for k, f in enumerate(t.tables("force")):
             ft = _Table(f, path, f"surface[{i}].force[{k}]")
             pos = ft.param("position", "m", "vec3", lo=-50, hi=50)
             d = _unit_vector(ft.param("direction", "-", "vec3", lo=-1, hi=1), path,
@@ -432,41 +478,51 @@ def _parse(data: dict, path: Path) -> Airframe:
             px4_function=t.string("px4_function"),
         ))
         t.done()
+    return tuple(surfaces)
 
-    flapper = None
-    if root.has("flapper"):
-        t = root.sub("flapper")
-        flapper = Flapper(
-            name=t.string("name"),
-            position_m=t.param("position", "m", "vec3", lo=-50, hi=50),
-            k_f=t.param("k_f", "N/Hz^2", lo=1e-9, hi=10.0),
-            stroke_radius_m=t.param("stroke_radius", "m", lo=0.005, hi=5.0),
-            min_hz=t.param("min_frequency", "Hz", lo=0.0, hi=200.0),
-            max_hz=t.param("max_frequency", "Hz", lo=0.0, hi=200.0),
-            px4_function=t.string("px4_function"),
-        )
-        t.done()
-        if not flapper.min_hz < flapper.max_hz:
-            raise AirframeError(path, "flapper.max_frequency.value", "must exceed min_frequency")
 
+def _flapper(t: _Table) -> Flapper:
+    """``[flapper]``: the flapping surface of Eq. (62), mean thrust k_f·f² between two frequencies."""
+    flapper = Flapper(
+        name=t.string("name"),
+        position_m=t.param("position", "m", "vec3", lo=-50, hi=50),
+        k_f=t.param("k_f", "N/Hz^2", lo=1e-9, hi=10.0),
+        stroke_radius_m=t.param("stroke_radius", "m", lo=0.005, hi=5.0),
+        min_hz=t.param("min_frequency", "Hz", lo=0.0, hi=200.0),
+        max_hz=t.param("max_frequency", "Hz", lo=0.0, hi=200.0),
+        px4_function=t.string("px4_function"),
+    )
+    t.done()
+    if not flapper.min_hz < flapper.max_hz:
+        raise AirframeError(t.path, "flapper.max_frequency.value", "must exceed min_frequency")
+    return flapper
+
+
+def _fc_max(path: Path, prop: Propeller | None, n_rotors: int, flapper: Flapper | None) -> float:
+    """The largest control force f_c,max: every rotor at its maximum speed, or the flapper at its maximum
+    frequency."""
     if prop is not None:
-        fc_max = prop.k_t(0.0) * prop.max_rpm ** 2 * len(rotors)
-    elif flapper is not None:
-        fc_max = flapper.g(flapper.max_hz)
-    else:
-        raise AirframeError(path, "propeller", "an airframe needs a [propeller] or a [flapper]")
+        return prop.k_t(0.0) * prop.max_rpm ** 2 * n_rotors
+    if flapper is not None:
+        return flapper.g(flapper.max_hz)
+    raise AirframeError(path, "propeller", "an airframe needs a [propeller] or a [flapper]")
 
-    out = root.sub("outputs")
+
+def _outputs(out: _Table, rotors, surfaces, flapper) -> tuple[tuple[str, ...], str]:
+    """``[outputs]``: the PX4 output order (each actuator once) and the motor normalisation."""
     order = out.raw("order")
     known = [r.name for r in rotors] + [s.name for s in surfaces] + ([flapper.name] if flapper else [])
     if not (isinstance(order, list) and all(isinstance(x, str) for x in order)):
-        raise AirframeError(path, "outputs.order", "expected a list of actuator names")
+        raise AirframeError(out.path, "outputs.order", "expected a list of actuator names")
     if sorted(order) != sorted(known):
-        raise AirframeError(path, "outputs.order", f"must list each actuator once: {', '.join(known)}")
+        raise AirframeError(out.path, "outputs.order", f"must list each actuator once: {', '.join(known)}")
     norm = out.string("motor_normalization", choices=("linear_in_speed",))
     out.done()
+    return tuple(order), norm
 
-    gt = root.sub("gains")
+
+def _gains(gt: _Table) -> Gains:
+    """``[gains]``: Table 3's gains, and the clamps and the optional position integral beyond the paper."""
     gains = Gains(
         K_pp=gt.param("K_pp", "rad/m", lo=0.0, hi=10.0),
         K_pd=gt.param("K_pd", "rad/(m/s)", lo=0.0, hi=10.0),
@@ -482,8 +538,11 @@ def _parse(data: dict, path: Path) -> Airframe:
         position_integral_limit_m_s=gt.param("position_integral_limit", "m s", lo=0.0, hi=1e3, default=5.0),
     )
     gt.done()
+    return gains
 
-    at = root.sub("aero")
+
+def _aero(at: _Table) -> AeroModel:
+    """``[aero]``: the force model f_b^aero of Eq. (11) — none, drag, or lift and drag."""
     akind = at.string("model", choices=("none", "drag", "lift_drag"))
     params: dict[str, float] = {}
     if akind == "drag":
@@ -496,12 +555,4 @@ def _parse(data: dict, path: Path) -> Airframe:
         params["cd90"] = at.param("cd90", "-", lo=0.0, hi=5.0)
         params["side_cd_area_m2"] = at.param("side_cd_area", "m^2", lo=0.0, hi=1e3)
     at.done()
-
-    root.done()
-    return Airframe(
-        name=name, kind=kind, description=description, mav_type=mav_type, mass_kg=mass,
-        inertia_kg_m2=inertia, force_axis_b=f_axis, thrust_to_weight=tw, fc_max_n=fc_max,
-        rotors=tuple(rotors), surfaces=tuple(surfaces), propeller=prop, flapper=flapper,
-        outputs=tuple(order), motor_normalization=norm, gains=gains, aero=AeroModel(akind, params),
-        tilt_deg=tilt_deg, source_path=str(path),
-    )
+    return AeroModel(akind, params)
