@@ -15,14 +15,14 @@ import pytest
 from plant.physics.model_check import PlantModelError
 from plant.physics.model import MODEL_ROOT, Plant, PlantConfig
 from plant.pixhawk.airframe import from_model
-from tests.plant.test_no_offboard_import import _imports
+from tests.import_scan import imports
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_no_plant_module_imports_a_toml_reader():
     files = sorted((ROOT / "plant").rglob("*.py"))
-    bad = [f"{f.relative_to(ROOT)}:{line} imports {mod}" for f in files for line, mod in _imports(f)
+    bad = [f"{f.relative_to(ROOT)}:{line} imports {mod}" for f in files for line, mod in imports(f)
            if mod.split(".")[0] in ("tomllib", "tomli", "toml")]
     assert not bad, bad
 

@@ -15,9 +15,7 @@ import signal
 import sys
 from pathlib import Path
 
-from ..airframe import AirframeError, load_airframe
-from ..missions.loader import GainOverrideError, MissionError, load_mission, override_gains
-from ..missions.wind_spec import WindSpecError, check_wind_spec
+from .options import check_wind_option, load_with_gains, parse_plant_sets
 
 
 def add_parser(sub) -> None:
@@ -45,44 +43,6 @@ def add_parser(sub) -> None:
     p.set_defaults(func=run)
 
 
-def _parse_sets(items: list[str]) -> dict:
-    from . import UsageError
-
-    out = {}
-    for item in items:
-        if "=" not in item:
-            raise UsageError(f"--plant-set {item!r}: expected NAME=VALUE")
-        k, v = item.split("=", 1)
-        out[k.strip()] = v.strip()
-    return out
-
-
-def load_with_gains(name: str, gains: list[str], sil: bool = False):
-    """The mission named on the command line, with its ``--gain`` overrides applied (UsageError if either is bad,
-    or, with ``sil``, if the embedded SIL has no plant model of the mission's airframe)."""
-    from . import UsageError
-    from ..link.actuators import N_CONTROLS
-    from ..runner.sil import sil_airframes
-
-    try:
-        mission = load_mission(name)
-        airframe = load_airframe(mission.airframe)
-        mission = override_gains(mission, gains)
-    except (MissionError, AirframeError) as exc:
-        raise UsageError(str(exc)) from None
-    except GainOverrideError as exc:
-        raise UsageError(f"--gain {exc}") from None
-    if len(airframe.outputs) > N_CONTROLS:
-        raise UsageError(f"{mission.path}: mission.airframe: the {airframe.name!r} has {len(airframe.outputs)} "
-                         f"outputs, but SET_ACTUATOR_CONTROL_TARGET carries {N_CONTROLS} (one control group; "
-                         "sending several groups is not supported)")
-    if sil and airframe.name not in sil_airframes():
-        raise UsageError(f"{mission.path}: mission.airframe: the embedded SIL has no plant model of the "
-                         f"{airframe.name!r} (it has: {', '.join(sil_airframes())}); fly it against a vehicle "
-                         "or PX4 SITL with --connect URL")
-    return mission, airframe
-
-
 def run(args: argparse.Namespace) -> int:
     from . import UsageError
     from ..runner.flight import Terminated
@@ -96,14 +56,11 @@ def run(args: argparse.Namespace) -> int:
         if sil_only:  # silently ignoring them would fly a real vehicle in conditions the user did not ask for
             raise UsageError(f"{', '.join(sil_only)}: only for the embedded SIL, not with --connect")
     if args.wind is not None:
-        try:
-            check_wind_spec(args.wind)
-        except WindSpecError as exc:
-            raise UsageError(f"--wind {args.wind!r}: {exc}") from None
+        check_wind_option(args.wind)
     if args.rate is not None and not 10.0 <= args.rate <= 1000.0:
         raise UsageError("--rate must be in [10, 1000] Hz")
     sets = dict(mission.sil.plant_set)
-    sets.update(_parse_sets(args.plant_set))
+    sets.update(parse_plant_sets(args.plant_set))
     setup = FlightSetup(
         mission=mission, airframe=airframe, connect=args.connect, yes=args.yes,
         log_dir=args.log_dir or Path("runs") / mission.name, report_path=args.report, plot=args.plot,

@@ -252,20 +252,16 @@ def print_table(name: str, s: dict) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from . import UsageError
-    from .fly import _parse_sets, load_with_gains
+    from .options import check_wind_option, load_with_gains, parse_plant_sets
 
     seeds = parse_seeds(args.seeds)
     if args.jobs < 1:
         raise UsageError("--jobs must be at least 1")
     if args.flight_timeout <= 0:
         raise UsageError("--flight-timeout must be positive")
-    _parse_sets(args.plant_set)  # NAME=VALUE form; the plant judges names and values (a refusal exits 2)
+    parse_plant_sets(args.plant_set)  # NAME=VALUE form; the plant judges names and values (a refusal exits 2)
     if args.wind is not None:
-        from ..missions.wind_spec import WindSpecError, check_wind_spec
-        try:
-            check_wind_spec(args.wind)
-        except WindSpecError as exc:
-            raise UsageError(f"--wind {args.wind!r}: {exc}") from None
+        check_wind_option(args.wind)
     missions = []
     for m in args.missions:
         mission, _ = load_with_gains(m, [], sil=True)  # a bad mission or airframe: refused before any flight

@@ -13,7 +13,7 @@ import pytest
 from unicontrol_offboard.allocation import make_allocator
 from unicontrol_offboard.cli import main
 
-from .conftest import KINDS, airframe, hover_rpm, weight
+from ..allocation.conftest import KINDS, airframe, hover_rpm, weight
 
 REPO = Path(__file__).resolve().parents[2]
 

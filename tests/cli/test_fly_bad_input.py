@@ -1,8 +1,8 @@
 """``unicontrol fly`` on bad input: exit 2, a message naming the file and the key (or line), no traceback.
 
 Mission files are broken one way each (a copy of a valid short hover mission); a bad wind spec (``[sil] wind``
-or ``--wind``) is refused before anything starts, by a check held to the plant's own parser; SIL options that
-only the plant can judge (``--plant-set``) end the run with exit 2 and the plant's own message."""
+or ``--wind``) is refused before anything starts, by the plant's own grammar (simspec/wind.py); SIL options
+that only the plant can judge (``--plant-set``) end the run with exit 2 and the plant's own message."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import pytest
 
 from unicontrol_offboard.missions.wind_spec import WindSpecError, check_wind_spec
 
-from .helpers import run_fly, write_mission
+from ..runner.helpers import run_fly, write_mission
 
 
 def assert_usage_error(proc, *needles):
@@ -72,7 +72,8 @@ BAD_WIND = ["gale", "steady", "steady:1:2", "steady:1:2:3:4", "steady:a:0:0", "s
 
 @pytest.mark.parametrize("spec", GOOD_WIND + BAD_WIND)
 def test_the_wind_check_is_the_plants_parser(spec):
-    """The offboard check calls plant.wind's parser (one grammar): it accepts exactly the good specs."""
+    """The offboard check is the plant's grammar (simspec/wind.py, which the plant parses with): it accepts
+    exactly the good specs."""
     try:
         check_wind_spec(spec)
         ok = True

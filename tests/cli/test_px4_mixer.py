@@ -8,7 +8,7 @@ import pytest
 from unicontrol_offboard.airframe import load_airframe
 from unicontrol_offboard.cli import main
 
-from .conftest import KINDS
+from ..allocation.conftest import KINDS
 
 
 def parse_mixers(text: str) -> list[list[tuple[int, ...]]]:

@@ -13,7 +13,7 @@ import pytest
 from unicontrol_offboard.cli import UsageError
 from unicontrol_offboard.cli.sweep import parse_seeds
 
-from .helpers import FLY_TIMEOUT_S, ROOT, env, read_report
+from ..runner.helpers import FLY_TIMEOUT_S, ROOT, env, read_report
 
 
 def run_sweep(*args, extra_env: dict | None = None) -> subprocess.CompletedProcess:

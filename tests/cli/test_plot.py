@@ -15,7 +15,7 @@ from unicontrol_offboard.missions.metrics import compute_metrics
 from unicontrol_offboard.runner.csvlog import LogFormatError, read_log
 from unicontrol_offboard.runner.report import force_axis
 
-from .helpers import ROOT, env, read_report, run_fly, write_mission
+from ..runner.helpers import ROOT, env, read_report, run_fly, write_mission
 
 
 @pytest.fixture(scope="module")

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from .helpers import finish, read_csv, read_report, read_tlog, start_fly, write_mission
+from ..runner.helpers import finish, read_csv, read_report, read_tlog, start_fly, write_mission
 
 CONTROL_RATE_HZ = 200.0
 HOVER_S = 1.5
