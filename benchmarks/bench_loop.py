@@ -60,13 +60,13 @@ def bench(airframe: str, mission: str, steps: int) -> tuple[float, float, float]
 
 
 def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--steps", type=int, default=5000)
-    args = ap.parse_args()
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=int, default=5000, help="control steps per airframe (default 5000)")
+    steps = ap.parse_args().steps
     print(f"host reference: {host_reference_ms():.0f} ms for a 2M-step Python loop (best of 3; lower is faster)")
+    rows = [(airframe, mission, *bench(airframe, mission, steps)) for airframe, mission in CASES]
     print(f"{'airframe':<18} {'mission':<17} {'step p50 µs':>12} {'step p99 µs':>12} {'row p50 µs':>11}")
-    for airframe, mission in CASES:
-        med, p99, row = bench(airframe, mission, args.steps)
+    for airframe, mission, med, p99, row in rows:
         print(f"{airframe:<18} {mission:<17} {med:12.1f} {p99:12.1f} {row:11.1f}")
 
 
