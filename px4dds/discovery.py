@@ -87,15 +87,15 @@ def wait_for_vehicle(participant: DomainParticipant, expected: MessageSet,
     ns = check_namespace(namespace)
     watcher = EndpointWatcher(participant)
     deadline = time.monotonic() + timeout_s
-    detection, seen_at = watcher.detect(ns), None
+    detection, last_found, changed_at = watcher.detect(ns), (), time.monotonic()
     while time.monotonic() < deadline:
         detection = watcher.detect(ns)
         if detection.ok and detection.message_set is expected:
             return detection
-        if detection.vehicle_seen and seen_at is None:
-            seen_at = time.monotonic()
-        if seen_at is not None and time.monotonic() - seen_at > settle_s + 1.0:
-            break
+        if detection.found != last_found:  # endpoints still arriving
+            last_found, changed_at = detection.found, time.monotonic()
+        elif detection.vehicle_seen and time.monotonic() - changed_at > settle_s:
+            break  # the vehicle's endpoints stopped changing: judge what is there
         time.sleep(0.02)
     return _judge(detection, expected, participant.domain_id, ns, timeout_s)
 
