@@ -12,21 +12,21 @@ from cyclonedds.sub import InvalidSample
 from px4dds.config import open_participant
 from px4dds.endpoints import px4_side
 from px4dds.types.sets import MESSAGE_SETS
-from tests.px4dds.msg_fields import EXPECTED
+from tests.px4dds.msg_fields import EXPECTED, fields
 from tests.px4dds.samples import known_values
 
 
-def same(sample, values: dict) -> str | None:
-    """Name of the first field that differs (floats compared as float32), or None."""
+def same(sample, message: str) -> str | None:
+    """Name of the first field of `sample` that differs from known_values(message) (float32
+    fields compared after rounding to float32), or None."""
     import struct
-    for name, want in values.items():
+    values = known_values(message)
+    for name, elem, count in fields(message):
+        want = values[name] if count > 1 else [values[name]]
+        if elem == "float32":
+            want = [struct.unpack("<f", struct.pack("<f", w))[0] for w in want]
         got = getattr(sample, name)
-        if isinstance(want, list):
-            want = [struct.unpack("<f", struct.pack("<f", w))[0] if isinstance(w, float) else w
-                    for w in want]
-        elif isinstance(want, float) and not name.startswith("param5") and name != "param6":
-            want = struct.unpack("<f", struct.pack("<f", want))[0]
-        if got != want:
+        if (list(got) if count > 1 else [got]) != want:
             return name
     return None
 
@@ -45,13 +45,13 @@ def main(domain_id: int, set_name: str, namespace: str | None, seconds: float = 
             for sample in side.readers[key].take(N=4):
                 if isinstance(sample, InvalidSample):  # writer gone: no data in it
                     continue
-                bad = same(sample, known_values(EXPECTED[(set_name, key)]))
+                bad = same(sample, EXPECTED[(set_name, key)])
                 print(f"GOT {key} {'OK' if bad is None else 'BAD ' + bad}", flush=True)
                 pending.discard(key)
                 break
         time.sleep(0.01)
     # keep writing a little longer so the other side finishes reading fmu/out
-    end = time.monotonic() + 0.5
+    end = time.monotonic() + 0.3
     while time.monotonic() < end:
         for key, writer in side.writers.items():
             writer.write(out_samples[key])

@@ -33,12 +33,12 @@ def _run_offboard_side(domain_id, set_name, namespace, proc, seconds=8.0):
             for sample in reader.take(N=4):
                 if isinstance(sample, InvalidSample):
                     continue
-                received.setdefault(key, same(sample, known_values(EXPECTED[(set_name, key)])))
+                received.setdefault(key, same(sample, EXPECTED[(set_name, key)]))
         time.sleep(0.01)
     return side, received
 
 
-@pytest.mark.parametrize("set_name,namespace", [("1.18", "uav_1"), ("1.15", None)])
+@pytest.mark.parametrize("set_name,namespace", [("1.18", "uav_1")])
 def test_two_process_round_trip(set_name, namespace):
     domain_id = pick_free_domain(start=40)
     env = dict(os.environ, PYTHONPATH=str(ROOT))
@@ -55,3 +55,26 @@ def test_two_process_round_trip(set_name, namespace):
     lines = [ln for ln in out.splitlines() if ln.startswith("GOT ")]
     assert sorted(lines) == sorted(f"GOT {k} OK" for k in side.writers), out
     assert received == {k: None for k in side.readers}, received
+
+
+@pytest.mark.parametrize("set_name", ["1.15", "1.16"])
+def test_in_process_round_trip(set_name):
+    """The other sets through real writers and readers too (one process: keeps the suite fast)."""
+    from px4dds.endpoints import px4_side
+
+    message_set = MESSAGE_SETS[set_name]
+    domain_id = pick_free_domain(start=50)
+    vehicle = px4_side(open_participant(domain_id), message_set)
+    offboard = offboard_side(open_participant(domain_id), message_set)
+    writers = {**vehicle.writers, **offboard.writers}
+    readers = {**offboard.readers, **vehicle.readers}
+    received, deadline = {}, time.monotonic() + 5.0
+    while len(received) < len(readers) and time.monotonic() < deadline:
+        for key, writer in writers.items():
+            writer.write(message_set.idl(key)(**known_values(EXPECTED[(set_name, key)])))
+        for key, reader in readers.items():
+            for sample in reader.take(N=4):
+                if not isinstance(sample, InvalidSample):
+                    received.setdefault(key, same(sample, EXPECTED[(set_name, key)]))
+        time.sleep(0.01)
+    assert received == {k: None for k in message_set.topics}
