@@ -18,9 +18,11 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from unicontrol_data import airframes_dir
+
 from .frames import GRAVITY_M_S2, Mat3, Vec3
 
-AIRFRAMES_DIR = Path(__file__).resolve().parent.parent / "airframes"
+AIRFRAMES_DIR = airframes_dir()  # the bundled airframes (unicontrol_data)
 KINDS = ("quadrotor", "agile_fixed_wing", "tailsitter", "flapping_wing", "tilt_wing")
 RHO_SEA_LEVEL_KG_M3 = 1.225
 
@@ -331,7 +333,7 @@ def _unit_vector(v: Vec3, path: Path, key: str) -> Vec3:
 
 
 def load_airframe(name_or_path: str | Path) -> Airframe:
-    """Load ``airframes/<name>.toml`` (or a path to a TOML file) and validate it."""
+    """Load a bundled airframe by name (``airframes/<name>.toml``), or a ``.toml`` file by path, and validate it."""
     p = Path(name_or_path)
     if p.suffix != ".toml":
         p = AIRFRAMES_DIR / f"{name_or_path}.toml"
@@ -342,6 +344,8 @@ def load_airframe(name_or_path: str | Path) -> Airframe:
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
         raise AirframeError(p, "<syntax>", str(exc)) from None
+    except UnicodeDecodeError as exc:
+        raise AirframeError(p, "<file>", f"not UTF-8 text ({exc.reason} at byte {exc.start})") from None
     return _parse(data, p)
 
 

@@ -42,6 +42,7 @@ import numpy as np
 from plant import geo
 from plant.physics.model_check import ModelInfo, PlantModelError, validate_model
 from plant.physics.params import MASS_BALANCE_KNOBS, PlantConfigError, apply_property_knobs, split_sets
+from unicontrol_data import jsbsim_dir
 from plant.physics.jsbsim_io import FT, RawReader, load_fdm, parse_initial, patched_model_root
 from plant.rotations import euler_to_q
 from plant.sensors.models import GpsFix, SensorConfig, SensorModel, SensorSample
@@ -50,7 +51,7 @@ from plant.physics.wind import WindDriver, WindSpecError, parse_wind
 __all__ = ["Plant", "PlantConfig", "Truth", "PlantModelError", "PlantConfigError", "SensorSample",
            "GpsFix", "MODEL_ROOT", "AIRFRAMES"]
 
-MODEL_ROOT = Path(__file__).resolve().parents[2] / "airframes" / "jsbsim"
+MODEL_ROOT = jsbsim_dir()  # the bundled models (unicontrol_data: the repository's airframes/jsbsim/)
 AIRFRAMES = ("quadrotor", "agile_fixed_wing")
 SETTLE_S = 0.6          # ground start: seconds of settling on the contacts before t = 0
 

@@ -66,7 +66,7 @@ def load_with_gains(name: str, gains: list[str], sil: bool = False):
 
     try:
         mission = load_mission(name)
-        airframe = load_airframe(mission.airframe)
+        airframe = load_airframe(mission.airframe_file or mission.airframe)
         mission = override_gains(mission, gains)
     except (MissionError, AirframeError) as exc:
         raise UsageError(str(exc)) from None

@@ -12,11 +12,13 @@ import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from unicontrol_data import missions_dir
+
 from ..airframe import AirframeError, load_airframe
 from .segments import ROLL_OUT_SIGNS, SEGMENT_KINDS, SEGMENT_OPTIONAL, Segment
 from .wind_spec import WindSpecError, check_wind_spec
 
-MISSIONS_DIR = Path(__file__).resolve().parent.parent.parent / "missions"
+MISSIONS_DIR = missions_dir()  # the bundled missions (unicontrol_data)
 GAIN_KEYS = ("K_pp", "K_pd", "K_ap", "K_ad", "K_v", "K_hp", "K_hi", "mu", "K_pi", "position_integral_limit_m_s")
 COMPARATORS = ("max", "min")
 
@@ -62,6 +64,7 @@ class Mission:
     segments: list[Segment]
     criteria: list[Criterion]
     path: str
+    airframe_file: str = ""  # the airframe file flown (bundled, or a path given in the mission, made absolute)
 
     @property
     def starts_in_the_air(self) -> bool:
@@ -154,18 +157,61 @@ def override_gains(mission: "Mission", items: list[str]) -> "Mission":
 
 
 def shipped_missions(directory: Path = MISSIONS_DIR) -> list[Path]:
-    """The mission files in ``directory`` (default: this repository's ``missions/``), by name."""
-    return sorted(directory.glob("*.toml"))
+    """The mission files in ``directory`` (default: the bundled missions), by name."""
+    return sorted(p for p in directory.glob("*.toml") if p.is_file())
+
+
+def local_missions(directory: Path | None = None) -> list[Path]:
+    """The mission files in ``directory`` (default: the current folder): ``*.toml`` files with a ``[mission]``
+    table (a pyproject.toml or an airframe file beside them is not a mission). A file that does not parse as
+    TOML but names itself a mission is kept, so that its error is shown."""
+    folder = Path.cwd() if directory is None else directory
+    found = []
+    for p in sorted(folder.glob("*.toml")):
+        try:
+            text = p.read_text(encoding="utf-8", errors="replace")[:MAX_MISSION_BYTES]
+        except OSError:
+            continue
+        if "[mission]" in text:
+            found.append(p)
+    return found
+
+
+def find_mission(name_or_path: str | Path) -> Path:
+    """The file a mission argument names: a path (it ends in ``.toml`` or has a folder), else ``NAME.toml`` in the
+    current folder if there is one, else the bundled mission of that name. Raises :class:`MissionError`."""
+    text = str(name_or_path)
+    p = Path(text)
+    if p.suffix == ".toml" or len(p.parts) > 1:
+        if not p.is_file():
+            raise MissionError(p, "<file>", "no such mission file")
+        return p
+    here = Path.cwd() / f"{text}.toml"
+    if here.is_file():
+        return here
+    bundled = MISSIONS_DIR / f"{text}.toml"
+    if not bundled.is_file():
+        known = ", ".join(m.stem for m in shipped_missions())
+        raise MissionError(text, "<file>", f"no such mission (bundled missions: {known}; or give a .toml path)")
+    return bundled
+
+
+def _airframe_ref(value: str, mission_path: Path) -> str | Path:
+    """A mission's ``airframe``: a bundled airframe's name, or a ``.toml`` path relative to the mission file."""
+    if value.endswith(".toml") or "/" in value:
+        ref = Path(value)
+        return ref if ref.is_absolute() else (mission_path.parent / ref).resolve()
+    return value
+
+
+MAX_MISSION_BYTES = 1 << 20  # a mission file is a few kB; a larger file is refused before it is parsed
 
 
 def load_mission(name_or_path: str | Path) -> Mission:
-    p = Path(name_or_path)
-    by_name = p.suffix != ".toml"
-    if by_name:
-        p = MISSIONS_DIR / f"{name_or_path}.toml"
-    if not p.is_file():
-        known = ", ".join(m.stem for m in shipped_missions()) if by_name else ""
-        raise MissionError(p, "<file>", "no such mission file" + (f" (missions: {known})" if known else ""))
+    p = find_mission(name_or_path)
+    if p.stat().st_size > MAX_MISSION_BYTES:
+        raise MissionError(p, "<file>", f"{p.stat().st_size} bytes: larger than a mission file can be "
+                                        f"({MAX_MISSION_BYTES} bytes at most)")
     try:
         data = tomllib.loads(p.read_text(encoding="utf-8"))
     except tomllib.TOMLDecodeError as exc:
@@ -185,7 +231,7 @@ def load_mission(name_or_path: str | Path) -> Mission:
         if not isinstance(m.get(k), str):
             raise MissionError(p, f"mission.{k}", "missing or not a string")
     try:
-        af = load_airframe(m["airframe"])
+        af = load_airframe(_airframe_ref(m["airframe"], p))
     except AirframeError as exc:
         raise MissionError(p, "mission.airframe", str(exc)) from None
     rate = m.get("control_rate_hz", 200.0)
@@ -281,4 +327,4 @@ def load_mission(name_or_path: str | Path) -> Mission:
     return Mission(name=m["name"], airframe=af.name, description=str(m.get("description", "")),
                    control_rate_hz=float(rate), state_timeout_s=float(timeout),
                    gains=_gains(data.get("gains", {}), p, "gains"), sil=sil, segments=segments,
-                   criteria=crits, path=str(p))
+                   criteria=crits, path=str(p), airframe_file=af.source_path)

@@ -38,7 +38,7 @@ def force_axis(airframe: str):
 
 def build_report(mission: Mission, result: FlightResult, arrays: dict, extra: dict | None = None) -> dict:
     kind = next(s.kind for s in mission.segments if s.maneuver)
-    metrics = (compute_metrics(arrays, kind, force_axis(mission.airframe)) if arrays
+    metrics = (compute_metrics(arrays, kind, force_axis(mission.airframe_file or mission.airframe)) if arrays
                else {"error": "no control step was logged"})
     criteria = []
     for c in mission.criteria:

@@ -18,8 +18,10 @@ import tempfile
 import time
 from pathlib import Path
 
+from unicontrol_data import jsbsim_dir
 
-MODELS_DIR = Path(__file__).resolve().parent.parent.parent / "airframes" / "jsbsim" / "aircraft"
+
+MODELS_DIR = jsbsim_dir() / "aircraft"
 
 
 def sil_airframes() -> tuple[str, ...]:

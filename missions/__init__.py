@@ -1,0 +1,1 @@
+"""Mission files (a package only so that it installs as package data: see unicontrol_data)."""
