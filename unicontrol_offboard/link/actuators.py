@@ -1,14 +1,15 @@
-"""Actuator output of :class:`~.session.Session`: SET_ACTUATOR_CONTROL_TARGET (139) and the setpoint stream.
+"""Actuator output of the MAVLink session: SET_ACTUATOR_CONTROL_TARGET (139), the control clock and the held
+setpoint stream (the actuator half of MAVSDK's ``Offboard``).
 
 ``controls`` are the allocated, normalised actuator signals in the airframe's output order (PX4's output
 functions; motors in [0, 1], servos in [-1, 1]), at most 8 (one group, ``group_mlx = 0``), padded with 0.
 A NaN/inf is never sent: it is replaced by the session's safe value for that channel; values outside
 [-1, 1] are clipped; both are counted in ``stats``.
 
-``time_usec`` — the session's *control clock*, unless the caller passes one. It starts at the timestamp of
-the first state answered and advances by ``control_period_s`` for each new state answered; repeated sends
-(the held setpoint) carry the same stamp. A lockstep simulator that takes its step from consecutive stamps
-(our software Pixhawk: 1..100 ms, else SIM_LOCKSTEP_DT) so advances exactly one control period per state —
+``time_usec`` — the *control clock*, unless the caller passes one. It starts at the timestamp of the first
+state answered and advances by ``control_period_s`` for each new state answered; repeated sends (the held
+setpoint) carry the same stamp. A lockstep simulator that takes its step from consecutive stamps (our
+software Pixhawk: 1..100 ms, else SIM_LOCKSTEP_DT) so advances exactly one control period per state —
 stamping with the state's own time instead would feed whatever period the simulator happened to use back
 to it. Without ``control_period_s`` (no ``request_streams`` and none given) the stamp is the latest state's
 timestamp. PX4 ≤ v1.13 does not use the field for actuator control.
@@ -18,34 +19,83 @@ from __future__ import annotations
 
 import math
 import time
-from typing import Sequence
+from typing import Protocol, Sequence
 
 from pymavlink.dialects.v20 import common as mavlink
 
 from mavcodec import constructor
 from .errors import LinkError
+from .interface import StateEvent
 
 N_CONTROLS = 8
 _ZEROS = [0.0] * N_CONTROLS
 _set_actuator_control_target = constructor(mavlink.MAVLink_set_actuator_control_target_message)
 
 
-class ActuatorOutput:
-    """Mixin of :class:`Session` (uses ``vehicle``, ``stats``, ``send_message``, ``latest``, ``_wait_for``)."""
+class StateSource(Protocol):
+    """What the actuator output needs from the telemetry: the latest state (for the control clock)."""
 
-    control_period_s: float | None = None
-    _clock_us: int | None = None
-    _answer_due = False  # a new state was handed out and not answered yet
+    @property
+    def latest(self) -> StateEvent | None: ...
+
+
+class ActuatorOutput:
+    """Owns the control clock, the safe values, the held setpoint and when a setpoint was last sent."""
+
+    def __init__(self, core, states: StateSource, *, safe_controls: Sequence[float] | None = None,
+                 control_rate_hz: float | None = None):
+        self._core = core
+        self._vehicle = core.vehicle
+        self._stats = core.stats
+        self._states = states
+        self.control_period_s = 1.0 / control_rate_hz if control_rate_hz else None
+        self.safe_controls = tuple(safe_controls) if safe_controls is not None else (0.0,) * N_CONTROLS
+        if len(self.safe_controls) != N_CONTROLS or not all(math.isfinite(c) for c in self.safe_controls):
+            raise ValueError(f"safe_controls must be {N_CONTROLS} finite values")
+        self._clock_us: int | None = None
+        self._answer_due = False  # a new state was handed out and not answered yet
+        self._answered_us = -1  # vehicle time of the last state answered inside a wait (answer_in_wait)
+        self._hold: tuple | None = None
+        self._hold_period_s = 0.05
+        self._last_sent_s = 0.0
+        core.add_timer(self)
+
+    def default_control_rate(self, rate_hz: float) -> None:
+        """The control clock's period, unless one was given (``control_rate_hz``)."""
+        if self.control_period_s is None:
+            self.control_period_s = 1.0 / rate_hz
+
+    # ------------------------------------------------------------------ sending
 
     def send_actuators(self, controls: Sequence[float], time_usec: int | None = None, group: int = 0) -> int:
         """Send SET_ACTUATOR_CONTROL_TARGET (module docstring). Returns ``time.perf_counter_ns()`` right after
         the send, for the runner's state-arrival → actuator-send latency."""
         if len(controls) > N_CONTROLS:
             raise ValueError(f"SET_ACTUATOR_CONTROL_TARGET carries {N_CONTROLS} controls, got {len(controls)}")
-        return self._send_controls(controls, time_usec, group)
+        return self._send(controls, time_usec, group)
+
+    def state_handed_out(self) -> None:
+        """A new state went to the caller: the next setpoint answers it (the control clock advances)."""
+        self._answer_due = True
+
+    def answer_in_wait(self, ev: StateEvent) -> None:
+        """A new state arrived inside one of the session's own waits: answer it with the held setpoint. A state
+        repeated at the same vehicle time (a lockstep simulator streaming its frozen first step, say) is not a
+        new step: answering it would step the simulation twice for one state."""
+        last = self._answered_us
+        if ev.time_us > last or ev.time_us < last - 1_000_000:  # (a clock that jumps back: a reboot)
+            self._answered_us = ev.time_us
+            self._answer_due = True
+            if self._hold is not None:
+                self._send(self._hold, None)
+
+    def send_held(self) -> None:
+        """Send the held setpoint now (nothing if none is held)."""
+        if self._hold is not None:
+            self._send(self._hold, None)
 
     def _stamp(self) -> int:
-        latest = self.latest
+        latest = self._states.latest
         if self._answer_due:
             self._answer_due = False
             if self.control_period_s and latest is not None:
@@ -57,10 +107,10 @@ class ActuatorOutput:
             return self._clock_us
         return latest.time_us if latest is not None else 0
 
-    def _send_controls(self, controls, time_usec, group: int = 0) -> int:
-        v = self.vehicle
+    def _send(self, controls, time_usec, group: int = 0) -> int:
+        v = self._vehicle
         if v.system_id is None:
-            raise LinkError(f"{self.url}: not connected to a vehicle yet (call connect())")
+            raise LinkError(f"{self._core.url}: not connected to a vehicle yet (call connect())")
         values = [float(c) for c in controls]
         n = len(values)
         if n and not (-1.0 <= min(values) and max(values) <= 1.0 and math.isfinite(sum(values))):
@@ -68,15 +118,15 @@ class ActuatorOutput:
         if n < N_CONTROLS:
             values += _ZEROS[n:]
         stamp = self._stamp()
-        self.send_message(_set_actuator_control_target(
+        self._core.send_message(_set_actuator_control_target(
             stamp if time_usec is None else int(time_usec), group, v.system_id, v.component_id, values))
-        self.stats.actuator_msgs += 1
-        self._last_actuator_s = time.monotonic()
+        self._stats.actuator_msgs += 1
+        self._last_sent_s = time.monotonic()
         return time.perf_counter_ns()
 
     def _checked(self, values: list) -> list:
         """NaN/inf -> the channel's safe value, outside [-1, 1] -> clipped; both counted."""
-        st, safe = self.stats, self.safe_controls
+        st, safe = self._stats, self.safe_controls
         out = []
         for i, c in enumerate(values):
             if not math.isfinite(c):
@@ -87,6 +137,8 @@ class ActuatorOutput:
                 c = 1.0 if c > 1.0 else -1.0
             out.append(c)
         return out
+
+    # ------------------------------------------------------------------ the held setpoint
 
     def hold_setpoint(self, controls: Sequence[float] | None, rate_hz: float = 20.0) -> None:
         """Keep sending ``controls`` whenever nothing was sent for ``1/rate_hz``, and on every new state inside
@@ -102,8 +154,18 @@ class ActuatorOutput:
         self._hold = tuple(float(c) for c in controls)
         self._hold_period_s = 1.0 / rate_hz
 
-    def stream_setpoints(self, controls: Sequence[float], duration_s: float, rate_hz: float = 20.0) -> None:
-        """Hold ``controls`` and pump for ``duration_s`` (the hold stays on afterwards)."""
-        self.hold_setpoint(controls, rate_hz)
-        self._send_controls(self._hold, None)
-        self._wait_for(lambda: False, duration_s)
+    @property
+    def holding(self) -> bool:
+        return self._hold is not None
+
+    def next_due_s(self) -> float:
+        """(:class:`~.core.Timer`) when the held setpoint is due again."""
+        if self._hold is None or self._vehicle.system_id is None:
+            return math.inf
+        return self._last_sent_s + self._hold_period_s
+
+    def run_due(self, now: float) -> None:
+        """(:class:`~.core.Timer`) re-send the held setpoint when nothing was sent for one hold period."""
+        hold = self._hold
+        if hold is not None and self._vehicle.system_id is not None and now - self._last_sent_s >= self._hold_period_s:
+            self._send(hold, None)

@@ -1,4 +1,5 @@
-"""PX4 facts the session needs: custom-mode packing and the vehicle status read from HEARTBEAT.
+"""PX4 facts the session needs: custom-mode packing and the vehicle status read from HEARTBEAT (the
+:class:`~.interface.VehicleView` of the MAVLink session).
 
 PX4 packs its flight mode into ``HEARTBEAT.custom_mode`` as ``main_mode << 16 | sub_mode << 24``
 (``px4_custom_mode.h``; pymavlink's ``mavutil.interpret_px4_mode`` decodes it the same way), and
@@ -82,6 +83,11 @@ class VehicleStatus:
     @property
     def sub_mode(self) -> int:
         return sub_mode(self.custom_mode)
+
+    @property
+    def offboard(self) -> bool:
+        """In OFFBOARD (PX4 main mode 6)."""
+        return main_mode(self.custom_mode) == MAIN_OFFBOARD
 
     @property
     def mode(self) -> str:

@@ -1,11 +1,22 @@
-"""The MAVLink session: one object that speaks the protocol over any :mod:`transport`.
+"""The MAVLink session: one facade over parts that each own their state (MAVSDK's ``System`` + plugins).
 
-Single-threaded and event-driven: every blocking call (``connect``, ``wait_state``, commands, confirmations)
-runs :meth:`Session.pump`, which reads the transport, decodes frames, locks onto the vehicle, tracks its
-HEARTBEAT, collects COMMAND_ACKs, assembles states and runs the timers (our HEARTBEAT at 1 Hz; the held
-actuator setpoint, re-sent when nothing was sent for one period). No thread touches the socket while the
-control loop runs, so the loop's latency is one read, one decode and one send. For code that blocks
-elsewhere (a confirmation prompt), ``with session.keepalive():`` runs the timers from a helper thread.
+==================  ======================  ==========================================================
+part (attribute)    module                  owns
+==================  ======================  ==========================================================
+``core``            :mod:`.core`            transport, parser, tlog, counters, vehicle lock, HEARTBEAT
+``texts``           :mod:`.texts`           the vehicle's STATUSTEXTs (reassembled)
+``commands``        :mod:`.commands`        COMMAND_LONG → COMMAND_ACK, retries, refusals
+``telemetry``       :mod:`.telemetry`       the state stream, asking for and measuring streams
+``actuators``       :mod:`.actuators`       SET_ACTUATOR_CONTROL_TARGET, the control clock, the held setpoint
+``action``          :mod:`.action`          arm, disarm, flight modes (confirmed from the HEARTBEAT)
+``offboard``        :mod:`.offboard`        enter/leave OFFBOARD, the two steps of closing
+==================  ======================  ==========================================================
+
+:class:`Session` implements :class:`~.interface.VehicleLink` (the obligations are listed there). Single-threaded
+and event-driven: every blocking call pumps the core, which reads the transport, dispatches messages to the
+parts and runs the timers (our HEARTBEAT at 1 Hz; the held setpoint, re-sent when nothing was sent for one
+period). For code that blocks elsewhere (a confirmation prompt), ``with session.keepalive():`` runs the
+timers from a helper thread.
 
 Typical use (the runner)::
 
@@ -25,350 +36,230 @@ Typical use (the runner)::
 
 from __future__ import annotations
 
-import collections
 import contextlib
-import math
-import threading
 import time
-from dataclasses import dataclass
 from typing import Callable, Sequence
 
-from pymavlink.dialects.v20 import common as mavlink
-
-from ..control.types import State
+from . import px4
+from .action import Action
 from .actuators import N_CONTROLS, ActuatorOutput
-from mavcodec import pack
-from .errors import LinkError
-from .framing import FrameParser, LinkStats
-from .procedures import Procedures
-from .px4 import VehicleStatus
-from .state import StateAssembler
-from .tlog import TlogWriter
-from .transport import Transport, open_transport
-from .url import LinkUrl, parse_url
+from .commands import Commands
+from .core import DEFAULT_COMPONENT_ID, DEFAULT_SYSTEM_ID, MavlinkCore, open_url
+from .interface import StateEvent, VehicleText
+from .offboard import PRESTREAM_COUNT, PRESTREAM_S, Offboard
+from .telemetry import Telemetry
+from .texts import VehicleTexts
 
-DEFAULT_SYSTEM_ID = 245  # an offboard computer's own system id (not the vehicle's 1, not a GCS's 255)
-DEFAULT_COMPONENT_ID = mavlink.MAV_COMP_ID_ONBOARD_COMPUTER  # 191
-_MAX_DRAIN_READS = 64
+__all__ = ["DEFAULT_COMPONENT_ID", "DEFAULT_SYSTEM_ID", "Session", "StateEvent", "VehicleText"]
 
 
-@dataclass(frozen=True, slots=True)
-class VehicleText:
-    """A STATUSTEXT from the vehicle: when it arrived (``time.monotonic``), MAV_SEVERITY (0 emergency … 7 debug)."""
+class Session:
+    """MAVLink 2 session with one vehicle: the :class:`~.interface.VehicleLink` over MAVLink."""
 
-    time_s: float
-    severity: int
-    text: str
+    prestream_s = PRESTREAM_S
+    max_controls = N_CONTROLS
 
-    @property
-    def severity_name(self) -> str:
-        entry = mavlink.enums["MAV_SEVERITY"].get(self.severity)
-        return entry.name.removeprefix("MAV_SEVERITY_") if entry is not None else str(self.severity)
-
-
-@dataclass(frozen=True, slots=True)
-class StateEvent:
-    """A completed state, when its bytes arrived (``time.perf_counter_ns``) and which message completed it."""
-
-    state: State
-    arrival_ns: int
-    source: str  # "ODOMETRY" or "ATTITUDE_QUATERNION"
-    seq: int
-    time_us: int  # the message's own timestamp in µs (vehicle clock)
-
-
-class Session(Procedures, ActuatorOutput):
-    """MAVLink 2 session with one vehicle. See the module docstring for the life cycle."""
-
-    def __init__(self, transport: Transport, *, system_id: int = DEFAULT_SYSTEM_ID,
-                 component_id: int = DEFAULT_COMPONENT_ID, tlog=None, target_system: int | None = None,
-                 state_source: str = "auto", heartbeat_period_s: float = 1.0, latest_only: bool = True,
+    def __init__(self, transport, *, system_id: int = DEFAULT_SYSTEM_ID, component_id: int = DEFAULT_COMPONENT_ID,
+                 tlog=None, target_system: int | None = None, state_source: str = "auto",
+                 heartbeat_period_s: float = 1.0, latest_only: bool = True,
                  safe_controls: Sequence[float] | None = None, control_rate_hz: float | None = None):
-        self.transport = transport
-        self.url = transport.url.text
-        self.stats = LinkStats()
-        self.vehicle = VehicleStatus()
-        self.target_system = target_system
-        self.heartbeat_period_s = heartbeat_period_s
-        self.latest_only = latest_only
-        self.control_period_s = 1.0 / control_rate_hz if control_rate_hz else None  # see actuators.py
-        self.safe_controls = tuple(safe_controls) if safe_controls is not None else (0.0,) * N_CONTROLS
-        if len(self.safe_controls) != N_CONTROLS or not all(math.isfinite(c) for c in self.safe_controls):
-            raise ValueError(f"safe_controls must be {N_CONTROLS} finite values")
-        self._mav = mavlink.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
-        self._mav.robust_parsing = True
-        self._parser = FrameParser(self._mav, self.stats)
-        self._assembler = StateAssembler(state_source)
-        self._tlog = TlogWriter(tlog) if isinstance(tlog, (str, bytes)) or hasattr(tlog, "__fspath__") else tlog
-        self._write_lock = threading.Lock()
-        self._timer_lock = threading.Lock()
-        self._pending: StateEvent | None = None
-        self.latest: StateEvent | None = None
-        self._acks: dict[int, object] = {}
-        self._monitor: dict[int, list] | None = None
-        self._hold: tuple | None = None
-        self._waited_state_us = -1  # vehicle time of the last state answered inside a wait (_wait_for)
-        self._hold_period_s = 0.05
-        self._last_actuator_s = 0.0
-        self._next_heartbeat_s = 0.0  # send the first one at once: a listening peer learns our address
-        self._next_flush_s = time.monotonic() + 1.0
-        self._t0 = self.opened_s = time.monotonic()
-        self._offboard_by_us = False
-        self._closed = False
+        self.core = MavlinkCore(transport, system_id=system_id, component_id=component_id, tlog=tlog,
+                                target_system=target_system, heartbeat_period_s=heartbeat_period_s)
+        self.texts = VehicleTexts(self.core)
+        self.commands = Commands(self.core, self.texts)
+        self.telemetry = Telemetry(self.core, self.commands, state_source=state_source, latest_only=latest_only)
+        self.actuators = ActuatorOutput(self.core, self.telemetry, safe_controls=safe_controls,
+                                        control_rate_hz=control_rate_hz)
+        self.action = Action(self.core, self.commands)
+        self.offboard = Offboard(self.core, self.action, self.actuators, self.telemetry)
+        self.core.add_wait_hook(self._answer_new_state)
+        self.url = self.core.url
+        self.opened_s = time.monotonic()
         self.close_errors: list[BaseException] = []
-        self.vehicle_texts: collections.deque[VehicleText] = collections.deque(maxlen=100)
-        self.on_statustext: Callable[[VehicleText], None] | None = None  # e.g. print them as they come
-        self._chunks: dict[int, list[str]] = {}
+        self._closed = False
 
     @classmethod
-    def open(cls, url: str | LinkUrl, *, transport_options: dict | None = None, **kwargs) -> "Session":
+    def open(cls, url, *, transport_options: dict | None = None, **kwargs) -> "Session":
         """Parse ``url``, open its transport and wrap it in a session (``kwargs`` go to ``__init__``)."""
-        parsed = parse_url(url) if isinstance(url, str) else url
-        transport = open_transport(parsed, **(transport_options or {}))
+        transport = open_url(url, transport_options)
         try:
             return cls(transport, **kwargs)
         except BaseException:
             transport.close()  # e.g. the tlog could not be created: do not leak the socket
             raise
 
+    def _answer_new_state(self) -> None:
+        """(wait hook) a state that arrived inside one of our waits is answered by the held setpoint."""
+        ev = self.telemetry.take_pending()
+        if ev is not None:
+            self.actuators.answer_in_wait(ev)
+
+    # ------------------------------------------------------------------ what the parts know
+
+    @property
+    def transport(self):
+        return self.core.transport
+
+    @property
+    def stats(self):
+        return self.core.stats
+
+    @property
+    def vehicle(self) -> px4.VehicleStatus:
+        return self.core.vehicle
+
     @property
     def system_id(self) -> int:
-        return self._mav.srcSystem
+        return self.core.system_id
 
     @property
     def component_id(self) -> int:
-        return self._mav.srcComponent
+        return self.core.component_id
 
     @property
     def state_driver(self) -> str | None:
-        """Which message completes states: ``"odometry"``, ``"attitude"`` or None (not decided yet)."""
-        return self._assembler.driver
+        return self.telemetry.state_driver
+
+    @property
+    def latest(self) -> StateEvent | None:
+        return self.telemetry.latest
+
+    @property
+    def control_period_s(self) -> float | None:
+        return self.actuators.control_period_s
+
+    @property
+    def vehicle_texts(self):
+        return self.texts.entries
+
+    @property
+    def on_statustext(self) -> Callable[[VehicleText], None] | None:
+        return self.texts.on_text
+
+    @on_statustext.setter
+    def on_statustext(self, callback: Callable[[VehicleText], None] | None) -> None:
+        self.texts.on_text = callback
+
+    def vehicle_texts_since(self, t_monotonic: float) -> tuple[str, ...]:
+        return self.texts.since(t_monotonic)
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
 
     # ------------------------------------------------------------------ receiving
 
     def pump(self, timeout_s: float = 0.0) -> None:
-        """Read once (waiting up to ``timeout_s``, cut short by the next timer), process, run timers."""
-        now = time.monotonic()
-        self._timers(now)
-        wait = min(timeout_s, max(0.0, self._next_timer_s() - now))
-        data = self.transport.read(wait)
-        if data:
-            self._receive(data, time.perf_counter_ns())
-        self._timers(time.monotonic())
+        self.core.pump(timeout_s)
 
-    def _receive(self, data: bytes, arrival_ns: int) -> None:
-        self.stats.bytes_in += len(data)
-        frames = self._parser.feed(data, self.transport.datagram)
-        if self._tlog is not None and frames:
-            with self._write_lock:
-                for _, frame in frames:
-                    self._tlog.write(frame)
-                self.stats.tlog_frames += len(frames)
-        for msg, _ in frames:
-            self._dispatch(msg, arrival_ns)
+    @contextlib.contextmanager
+    def keepalive(self, period_s: float = 0.02):
+        """Run the timers (HEARTBEAT, held setpoint) from a helper thread while the caller blocks elsewhere."""
+        with self.core.keepalive(period_s):
+            yield self
 
-    def _dispatch(self, msg, arrival_ns: int) -> None:
-        v = self.vehicle
-        src_sys, src_comp = msg.get_srcSystem(), msg.get_srcComponent()
-        mid = msg.get_msgId()  # not msg.id: some messages (HIGHRES_IMU) have a field named "id"
-        if v.system_id is None:
-            if not self._lock_candidate(msg, src_sys):
-                self.stats.foreign_frames += 1
-                return
-            v.system_id, v.component_id = src_sys, src_comp
-            self.transport.pin_peer()
-            self._next_heartbeat_s = 0.0  # introduce ourselves at once (a listening side had no peer before)
-        elif src_sys != v.system_id or src_comp != v.component_id:
-            self.stats.foreign_frames += 1
-            return
-        if mid == mavlink.MAVLINK_MSG_ID_HEARTBEAT:
-            v.mav_type, v.autopilot, v.base_mode = msg.type, msg.autopilot, msg.base_mode
-            v.custom_mode, v.system_status = msg.custom_mode, msg.system_status
-            v.heartbeats += 1
-            v.last_heartbeat_s = time.monotonic()
-            self.stats.heartbeats_in += 1
-            return
-        if mid == mavlink.MAVLINK_MSG_ID_COMMAND_ACK:
-            if msg.target_system in (0, self.system_id):
-                self._acks[msg.command] = msg
-            return
-        if mid == mavlink.MAVLINK_MSG_ID_EXTENDED_SYS_STATE:
-            v.landed_state = msg.landed_state
-            return
-        if mid == mavlink.MAVLINK_MSG_ID_STATUSTEXT:
-            self._statustext(msg)
-            return
-        if self._monitor is not None and mid in self._monitor:
-            t = getattr(msg, "time_usec", None)
-            self._monitor[mid].append((t * 1e-6 if t is not None else msg.time_boot_ms * 1e-3, time.monotonic()))
-        state = self._assembler.feed(msg)
-        a = self._assembler
-        self.stats.odometry_frame_unsupported = a.unsupported_frames
-        if state is None:
-            return
-        self.stats.states_nonfinite = a.nonfinite
-        self.stats.states += 1
-        if self._pending is not None:
-            self.stats.states_superseded += 1
-        ev = StateEvent(state, arrival_ns, msg.get_type(), self.stats.states,
-                        int(round(state.time_s * 1e6)))
-        self._pending = self.latest = ev
+    def connect(self, timeout_s: float = 10.0) -> px4.VehicleStatus:
+        return self.core.connect(timeout_s)
 
-    def _statustext(self, msg) -> None:
-        """Collect the vehicle's STATUSTEXT (PX4 explains refusals and failsafes there); a long text comes in
-        50-character chunks sharing a non-zero ``id``, the last one shorter (MAVLink 2 extension fields)."""
-        text = msg.text if isinstance(msg.text, str) else bytes(msg.text).decode("utf-8", "replace")
-        text = text.split("\0", 1)[0]
-        chunk_id = getattr(msg, "id", 0) or 0
-        if chunk_id:
-            if chunk_id not in self._chunks and len(self._chunks) >= 8:  # a lost last chunk must not pile up
-                del self._chunks[next(iter(self._chunks))]
-            parts = self._chunks.setdefault(chunk_id, [])
-            parts.append(text)
-            if len(text) >= 50:
-                return  # more to come
-            text = "".join(self._chunks.pop(chunk_id))
-        entry = VehicleText(time.monotonic(), int(msg.severity), text)
-        self.vehicle_texts.append(entry)
-        self.stats.statustexts_in += 1
-        if self.on_statustext is not None:
-            self.on_statustext(entry)
+    def wait_heartbeat(self, timeout_s: float = 3.0) -> bool:
+        return self.core.wait_heartbeat(timeout_s)
 
-    def vehicle_texts_since(self, t_monotonic: float) -> tuple[str, ...]:
-        return tuple(e.text for e in self.vehicle_texts if e.time_s >= t_monotonic)
-
-    def _lock_candidate(self, msg, src_sys: int) -> bool:
-        """An autopilot's HEARTBEAT: from component AUTOPILOT1 (as MAVSDK's ``is_autopilot``: a camera, gimbal or
-        radio of the same system that fills in its autopilot field must not be mistaken for it), not a ground
-        station's or a companion computer's, from ``target_system`` when one is given."""
-        return (msg.get_msgId() == mavlink.MAVLINK_MSG_ID_HEARTBEAT
-                and msg.get_srcComponent() == mavlink.MAV_COMP_ID_AUTOPILOT1
-                and msg.autopilot != mavlink.MAV_AUTOPILOT_INVALID
-                and msg.type not in (mavlink.MAV_TYPE_GCS, mavlink.MAV_TYPE_ONBOARD_CONTROLLER)
-                and (self.target_system is None or src_sys == self.target_system))
+    def pump_for(self, duration_s: float) -> None:
+        """Keep the link alive (timers, held setpoint) for ``duration_s``."""
+        end = time.monotonic() + duration_s
+        self.core.wait_for(lambda: time.monotonic() >= end, duration_s)
 
     def wait_state(self, timeout_s: float) -> StateEvent | None:
-        """Block until a new state is complete (None after ``timeout_s``). With ``latest_only`` the bytes
-        already queued are read first and the newest state is returned (older ones count as superseded)."""
-        if self._pending is None:
-            deadline = time.monotonic() + timeout_s
-            while self._pending is None:
-                remaining = deadline - time.monotonic()
-                if remaining <= 0.0:
-                    self._drain(stop_at_state=True)  # a last look at what is already queued
-                    if self._pending is None:
-                        return None
-                    break
-                self.pump(remaining)
-        if self.latest_only:
-            self._drain(stop_at_state=False)
-        ev, self._pending = self._pending, None
-        self._answer_due = True
+        """The newest new state, or None after ``timeout_s`` (:meth:`.telemetry.Telemetry.wait_state`)."""
+        ev = self.telemetry.wait_state(timeout_s)
+        if ev is not None:
+            self.actuators.state_handed_out()
         return ev
-
-    def _drain(self, stop_at_state: bool) -> None:
-        """Process what is queued without waiting (bounded: a flood must not starve the caller)."""
-        read = self.transport.read
-        for _ in range(_MAX_DRAIN_READS):
-            data = read(0.0)
-            if not data:
-                return
-            self._receive(data, time.perf_counter_ns())
-            if stop_at_state and self._pending is not None:
-                return
 
     def poll_state(self) -> StateEvent | None:
         """Non-blocking :meth:`wait_state`."""
         return self.wait_state(0.0)
 
-    def _wait_for(self, predicate: Callable[[], bool], timeout_s: float) -> bool:
-        """Pump until ``predicate()`` or timeout. While a setpoint is held it answers every new state (so a
-        lockstep simulation keeps stepping during commands and confirmations)."""
-        deadline = time.monotonic() + timeout_s
-        while True:
-            if predicate():
-                return True
-            if self._pending is not None:
-                ev, self._pending = self._pending, None
-                # a state repeated at the same vehicle time (a lockstep simulator streaming its frozen first
-                # step, say) is not a new step: answering it would step the simulation twice for one state
-                last = self._waited_state_us
-                if ev.time_us > last or ev.time_us < last - 1_000_000:  # (a clock that jumps back: a reboot)
-                    self._waited_state_us = ev.time_us
-                    self._answer_due = True
-                    if self._hold is not None:
-                        self._send_controls(self._hold, None)
-            remaining = deadline - time.monotonic()
-            if remaining <= 0.0:
-                return predicate()
-            self.pump(min(remaining, 0.05))
+    def request_streams(self, rate_hz: float = 200.0, **options) -> dict:
+        """Ask for and check the state streams (:meth:`.telemetry.Telemetry.request_streams`), and run the
+        control clock at ``rate_hz`` unless the session was given one."""
+        report = self.telemetry.request_streams(rate_hz, **options)
+        self.actuators.default_control_rate(rate_hz)
+        return report
+
+    def set_message_interval(self, msg_id: int, rate_hz: float, **command_options) -> None:
+        self.telemetry.set_message_interval(msg_id, rate_hz, **command_options)
+
+    def measure_streams(self, msg_ids, window_s: float) -> dict:
+        return self.telemetry.measure_streams(msg_ids, window_s)
 
     # ------------------------------------------------------------------ sending
 
     def send_message(self, msg) -> None:
-        """Encode (MAVLink 2, our system/component id, the next sequence number: :func:`.codec.pack`) and send
-        one message; log it to the tlog."""
-        with self._write_lock:
-            buf = pack(msg, self._mav)
-            self.transport.write(buf)
-            if self._tlog is not None:
-                self._tlog.write(buf)
-                self.stats.tlog_frames += 1
-            self.stats.frames_out += 1
-            self.stats.bytes_out += len(buf)
+        self.core.send_message(msg)
 
     def send_heartbeat(self) -> None:
-        self.send_message(mavlink.MAVLink_heartbeat_message(
-            mavlink.MAV_TYPE_ONBOARD_CONTROLLER, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, mavlink.MAV_STATE_ACTIVE, 3))
-        self.stats.heartbeats_out += 1
+        self.core.send_heartbeat()
 
-    # ------------------------------------------------------------------ timers
+    def command(self, command: int, *params: float, **options):
+        return self.commands.command(command, *params, **options)
 
-    def _next_timer_s(self) -> float:
-        t = self._next_heartbeat_s
-        if self._hold is not None and self.vehicle.system_id is not None:
-            t = min(t, self._last_actuator_s + self._hold_period_s)
-        return t
+    def send_actuators(self, controls: Sequence[float], time_usec: int | None = None, group: int = 0) -> int:
+        return self.actuators.send_actuators(controls, time_usec, group)
 
-    def _timers(self, now: float) -> None:
-        if not self._timer_lock.acquire(blocking=False):
+    def hold_setpoint(self, controls: Sequence[float] | None, rate_hz: float = 20.0) -> None:
+        self.actuators.hold_setpoint(controls, rate_hz)
+
+    def stream_setpoints(self, controls: Sequence[float], duration_s: float, rate_hz: float = 20.0) -> None:
+        """Hold ``controls`` and pump for ``duration_s`` (the hold stays on afterwards)."""
+        self.actuators.hold_setpoint(controls, rate_hz)
+        self.actuators.send_held()
+        self.core.wait_for(lambda: False, duration_s)
+
+    # ------------------------------------------------------------------ arming and modes
+
+    def arm(self, **options) -> None:
+        self.action.arm(**options)
+
+    def disarm(self, **options) -> None:
+        self.action.disarm(**options)
+
+    def set_mode(self, main: int, sub: int = 0, **options) -> None:
+        self.action.set_mode(main, sub, **options)
+
+    def start_offboard(self, controls: Sequence[float], *, prestream_s: float = PRESTREAM_S,
+                       prestream_count: int = PRESTREAM_COUNT, rate_hz: float = 20.0, wall_clock: bool = True,
+                       **mode_options) -> None:
+        self.offboard.start(controls, prestream_s=prestream_s, prestream_count=prestream_count, rate_hz=rate_hz,
+                            wall_clock=wall_clock, **mode_options)
+
+    def leave_offboard(self, main: int = px4.MAIN_AUTO, sub: int = px4.SUB_AUTO_LOITER, **mode_options) -> None:
+        self.offboard.leave(main, sub, **mode_options)
+
+    # ------------------------------------------------------------------ closing
+
+    def close(self, *, disarm: bool | None = None, leave_offboard: bool = True) -> None:
+        """Leave offboard (if we entered it), disarm (``True``; ``None``: only if EXTENDED_SYS_STATE says the
+        vehicle is on the ground), then flush and close the tlog and the transport. Errors on the way are kept
+        in ``close_errors``, never raised — except a KeyboardInterrupt, re-raised after everything is closed."""
+        if self._closed:
             return
+        interrupt: BaseException | None = None
         try:
-            if now >= self._next_heartbeat_s:
-                self.send_heartbeat()
-                self._next_heartbeat_s = max(self._next_heartbeat_s + self.heartbeat_period_s, now)
-            hold = self._hold
-            if hold is not None and self.vehicle.system_id is not None and \
-                    now - self._last_actuator_s >= self._hold_period_s:
-                self._send_controls(hold, None)
-            if self._tlog is not None and now >= self._next_flush_s:
-                with self._write_lock:
-                    self._tlog.flush()
-                self._next_flush_s = now + 1.0
+            for step in (lambda: self.offboard.close_mode(leave_offboard), lambda: self.offboard.close_disarm(disarm)):
+                try:
+                    step()
+                except KeyboardInterrupt as exc:
+                    interrupt = exc
+                    self.close_errors.append(exc)
+                except Exception as exc:  # noqa: BLE001 - close is best effort, errors are reported
+                    self.close_errors.append(exc)
         finally:
-            self._timer_lock.release()
-
-    @contextlib.contextmanager
-    def keepalive(self, period_s: float = 0.02):
-        """Run the timers (HEARTBEAT, held setpoint) from a helper thread while the caller blocks elsewhere."""
-        stop = threading.Event()
-
-        def run():
-            while not stop.wait(period_s):
-                with contextlib.suppress(LinkError, OSError):
-                    self._timers(time.monotonic())
-
-        thread = threading.Thread(target=run, name="mavlink-keepalive", daemon=True)
-        thread.start()
-        try:
-            yield self
-        finally:
-            stop.set()
-            thread.join()
-
-    @property
-    def closed(self) -> bool:
-        return self._closed
+            self._closed = True
+            self.actuators.hold_setpoint(None)
+            self.core.close()
+        if interrupt is not None:
+            raise interrupt
 
     def __enter__(self) -> "Session":
         return self

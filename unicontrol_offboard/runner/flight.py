@@ -21,7 +21,6 @@ from ..airframe import Airframe
 from ..allocation import make_allocator
 from ..control import NonFiniteInputError, UnifiedController
 from ..frames import qconj, qmul, rotation_angle
-from ..link.px4 import MAIN_OFFBOARD
 from ..missions.loader import Mission
 from ..missions.segments import SegmentContext
 from .csvlog import FlightLog
@@ -123,7 +122,7 @@ def fly_mission(link, mission: Mission, airframe: Airframe, log: FlightLog, *, s
                 raise FlightAborted(f"state stream gap: no new state for {mission.state_timeout_s * 1000:.0f} ms")
             st = ev.state
             v = link.vehicle
-            if v.main_mode != MAIN_OFFBOARD or not v.armed:
+            if not v.offboard or not v.armed:
                 # a pilot took over, a failsafe flies the vehicle, or it disarmed: stop commanding at once
                 # (streaming on would also hand a PX4 back to OFFBOARD as soon as its failsafe clears)
                 raise FlightAborted(f"the vehicle left OFFBOARD: now {v.mode}" + ("" if v.armed else ", disarmed"))
