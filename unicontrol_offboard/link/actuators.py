@@ -58,6 +58,7 @@ class ActuatorOutput:
         self._hold: tuple | None = None
         self._hold_period_s = 0.05
         self._last_sent_s = 0.0
+        self.due_s = math.inf  # (Timer) when the held setpoint is due again: inf while none is held
         core.add_timer(self)
 
     def default_control_rate(self, rate_hz: float) -> None:
@@ -121,7 +122,9 @@ class ActuatorOutput:
         self._core.send_message(_set_actuator_control_target(
             stamp if time_usec is None else int(time_usec), group, v.system_id, v.component_id, values))
         self._stats.actuator_msgs += 1
-        self._last_sent_s = time.monotonic()
+        self._last_sent_s = now = time.monotonic()
+        if self._hold is not None:
+            self.due_s = now + self._hold_period_s
         return time.perf_counter_ns()
 
     def _checked(self, values: list) -> list:
@@ -146,6 +149,7 @@ class ActuatorOutput:
         stepping. ``None`` stops it. PX4 needs this stream before and while it enters OFFBOARD."""
         if controls is None:
             self._hold = None
+            self.due_s = math.inf
             return
         if len(controls) > N_CONTROLS:
             raise ValueError(f"at most {N_CONTROLS} controls, got {len(controls)}")
@@ -153,19 +157,9 @@ class ActuatorOutput:
             raise ValueError("rate_hz must be > 0")
         self._hold = tuple(float(c) for c in controls)
         self._hold_period_s = 1.0 / rate_hz
-
-    @property
-    def holding(self) -> bool:
-        return self._hold is not None
-
-    def next_due_s(self) -> float:
-        """(:class:`~.core.Timer`) when the held setpoint is due again."""
-        if self._hold is None or self._vehicle.system_id is None:
-            return math.inf
-        return self._last_sent_s + self._hold_period_s
+        self.due_s = self._last_sent_s + self._hold_period_s
 
     def run_due(self, now: float) -> None:
-        """(:class:`~.core.Timer`) re-send the held setpoint when nothing was sent for one hold period."""
-        hold = self._hold
-        if hold is not None and self._vehicle.system_id is not None and now - self._last_sent_s >= self._hold_period_s:
-            self._send(hold, None)
+        """(:class:`~.core.Timer`) re-send the held setpoint: nothing was sent for one hold period."""
+        if self._hold is not None:
+            self._send(self._hold, None)

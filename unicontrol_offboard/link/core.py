@@ -3,7 +3,8 @@
 :class:`MavlinkCore` owns the byte transport, the codec and frame parser, the tlog, the counters and the
 vehicle status: it reads, decodes, locks onto the autopilot, tracks its HEARTBEAT and landed state, sends our
 HEARTBEAT at 1 Hz, and hands every other message of the locked vehicle to the parts that subscribed to its
-id (:meth:`subscribe`). The parts' own timers (the held setpoint) run with ours (:meth:`add_timer`); what
+id (:meth:`subscribe`). The parts' own timers (the held setpoint) run with ours once a vehicle is locked
+(:meth:`add_timer`); what
 they do on each turn of a blocking wait (answer a new state) is a wait hook (:meth:`add_wait_hook`).
 
 This is the only module of the session that imports the byte layer (transport, URL, framing, tlog).
@@ -34,9 +35,10 @@ Handler = Callable[[object, int], None]  # (pymavlink message, arrival time.perf
 
 
 class Timer(Protocol):
-    """A part's periodic job, run by the core between reads (and by the keepalive thread)."""
+    """A part's periodic job, run by the core between reads (and by the keepalive thread) once a vehicle is
+    locked: ``run_due(now)`` when ``now >= due_s``."""
 
-    def next_due_s(self) -> float: ...  # time.monotonic() when it is due next (math.inf: never)
+    due_s: float  # time.monotonic() when it is due next (math.inf: never); an attribute: read every pump
 
     def run_due(self, now: float) -> None: ...
 
@@ -233,10 +235,10 @@ class MavlinkCore:
 
     def _next_timer_s(self) -> float:
         t = self._next_heartbeat_s
-        for timer in self._timers:
-            due = timer.next_due_s()
-            if due < t:
-                t = due
+        if self.vehicle.system_id is not None:
+            for timer in self._timers:
+                if timer.due_s < t:
+                    t = timer.due_s
         return t
 
     def run_timers(self, now: float) -> None:
@@ -247,8 +249,10 @@ class MavlinkCore:
             if now >= self._next_heartbeat_s:
                 self.send_heartbeat()
                 self._next_heartbeat_s = max(self._next_heartbeat_s + self.heartbeat_period_s, now)
-            for timer in self._timers:
-                timer.run_due(now)
+            if self.vehicle.system_id is not None:
+                for timer in self._timers:
+                    if now >= timer.due_s:
+                        timer.run_due(now)
             if self._tlog is not None and now >= self._next_flush_s:
                 with self._write_lock:
                     self._tlog.flush()
