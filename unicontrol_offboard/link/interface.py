@@ -46,9 +46,9 @@ Obligations of an implementation (each one is what the MAVLink session does toda
    until ``hold_setpoint(None)``.
 8. **The vehicle leaves OFFBOARD → stop commanding at once.** ``vehicle.offboard`` is the latest status
    received, updated before the next state is handed out; the runner stops sending when it turns False (or
-   the vehicle disarms). The link itself never streams a setpoint or an offboard heartbeat of its own after
-   the vehicle left OFFBOARD unless asked again (PX4 hands the vehicle back to OFFBOARD when a stream that
-   was lost comes back), and never re-enters OFFBOARD by itself.
+   the vehicle disarms). The link sends setpoints (DDS: and ``OffboardControlMode``) only when the caller
+   sends one or holds one, never on its own, so the stream stops when the runner stops (PX4 hands the
+   vehicle back to OFFBOARD when a lost stream comes back); it never re-enters OFFBOARD by itself.
 9. **close()** (also on exceptions and Ctrl-C, idempotent): if *we* entered OFFBOARD and the vehicle is still
    in it, leave for Hold (PX4 ``AUTO.LOITER``; refused, e.g. no global position → ``AUTO.LAND``); then
    **disarm when landed** (the vehicle says it is on the ground; ``close(disarm=True)`` forces it; in the
