@@ -26,5 +26,5 @@ def test_mission_with_gains_named_on_the_command_line():
     assert mission.gains["K_pp"] == 0.3 and airframe.name == "quadrotor"
     with pytest.raises(UsageError, match="--gain"):
         load_with_gains("quad_hover", ["K_zz=1"])
-    with pytest.raises(UsageError, match="no such mission file"):
+    with pytest.raises(UsageError, match="no such mission"):
         load_with_gains("no_such_mission", [])

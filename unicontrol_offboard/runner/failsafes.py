@@ -11,12 +11,10 @@ step's safe output first (runner/step.py ``NonFinite``).
 
 from __future__ import annotations
 
-from ..link.px4 import MAIN_OFFBOARD
-
 
 def in_offboard(vehicle) -> bool:
-    """Whether the vehicle (the link's vehicle status) reports that it flies in OFFBOARD."""
-    return vehicle.main_mode == MAIN_OFFBOARD
+    """Whether the vehicle (the link's vehicle view, link/interface.py) reports that it flies in OFFBOARD."""
+    return vehicle.offboard
 
 
 def state_gap(event, timeout_s: float) -> str | None:
