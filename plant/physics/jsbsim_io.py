@@ -1,10 +1,9 @@
 """JSBSim access for plant/physics/model.py: loading a validated model with JSBSim's log captured,
-the mass-balance patch for the mass/inertia/CG knobs, cached property readers in SI units, and
-the string of the ``initial`` condition (the rotations are plant/rotations.py)."""
+the mass-balance patch for the mass/inertia/CG knobs and cached property readers in SI units (the initial
+condition is plant/physics/initial.py, the rotations plant/rotations.py)."""
 
 from __future__ import annotations
 
-import math
 import os
 import shutil
 import xml.etree.ElementTree as ET
@@ -15,25 +14,10 @@ os.environ.setdefault("JSBSIM_DEBUG", "0")  # no banner / startup chatter
 import jsbsim  # noqa: E402
 
 from plant.physics.model_check import ModelInfo, PlantModelError, check_properties  # noqa: E402
-from plant.physics.params import PlantConfigError, patch_mass_balance  # noqa: E402
+from plant.physics.params import patch_mass_balance  # noqa: E402
 from plant.rotations import euler_to_q, rotate_inverse  # noqa: E402
 
 FT = 0.3048
-
-
-def parse_initial(text: str) -> tuple[str, float, float]:
-    """``ground`` or ``air:ALT_M[:SPEED_M_S]`` -> (kind, alt_m, speed_m_s)."""
-    parts = (text or "ground").strip().lower().split(":")
-    if parts == ["ground"]:
-        return "ground", 0.0, 0.0
-    try:
-        if parts[0] == "air" and len(parts) in (2, 3):
-            alt, speed = float(parts[1]), float(parts[2]) if len(parts) == 3 else 0.0
-            if alt > 0.0 and speed >= 0.0 and math.isfinite(alt + speed):
-                return "air", alt, speed
-    except ValueError:
-        pass
-    raise PlantConfigError(f"initial {text!r}: expected 'ground' or 'air:ALT_M:SPEED_M_S' (ALT > 0)")
 
 
 class _CaptureLogger(jsbsim.FGLogger):
@@ -90,6 +74,24 @@ class RawReader:
             return
         f = rotate_inverse(euler_to_q(*self.euler()), (0.0, 0.0, -self._grav()))
         self._a = tuple((lambda v=v: v) for v in f)  # ft/s^2, as the JSBSim nodes
+
+    def accel_b_m_s2(self) -> tuple[float, float, float]:
+        """Specific force in body FRD (what an accelerometer at the CG reads; the hold's while held)."""
+        ax, ay, az = self._a
+        return (ax() * FT, ay() * FT, az() * FT)
+
+    def omega_b_rad_s(self) -> tuple[float, float, float]:
+        """Body rates relative to the local NED frame (JSBSim's p, q, r)."""
+        p, q, r = self._w
+        return (p(), q(), r())
+
+    def airspeed_m_s(self) -> float:
+        return self._vt() * FT
+
+    def on_ground(self) -> bool:
+        """Whether a contact carries load (any gear force)."""
+        gx, gy, gz = (f() for f in self._gear)
+        return (gx * gx + gy * gy + gz * gz) > 1e-12
 
     def imu(self):
         ax, ay, az = self._a

@@ -42,7 +42,9 @@ import numpy as np
 from plant import geo
 from plant.physics.model_check import ModelInfo, PlantModelError, validate_model
 from plant.physics.params import MASS_BALANCE_KNOBS, PlantConfigError, apply_property_knobs, split_sets
-from plant.physics.jsbsim_io import FT, RawReader, load_fdm, parse_initial, patched_model_root
+from plant.physics import initial as ic
+from plant.physics.initial import FT, parse_initial
+from plant.physics.jsbsim_io import RawReader, load_fdm, patched_model_root
 from plant.rotations import euler_to_q
 from plant.sensors.models import GpsFix, SensorConfig, SensorModel, SensorSample
 from plant.physics.wind import WindDriver, WindSpecError, parse_wind
@@ -148,37 +150,19 @@ class Plant:
 
     def _set_ic(self) -> None:
         cfg, fdm = self.cfg, self._fdm
-        fdm["ic/lat-geod-deg"] = cfg.home_lat_deg
-        fdm["ic/long-gc-deg"] = cfg.home_lon_deg
-        fdm["ic/terrain-elevation-ft"] = cfg.home_alt_m / FT
-        for p in ("ic/phi-rad", "ic/psi-true-rad", "ic/p-rad_sec", "ic/q-rad_sec", "ic/r-rad_sec",
-                  "ic/u-fps", "ic/v-fps", "ic/w-fps"):
-            fdm[p] = 0.0
+        ic.set_home(fdm, cfg.home_lat_deg, cfg.home_lon_deg, cfg.home_alt_m)
         self.hanging = False  # a fixed-wing air start below its trim speed hangs nose-up on its propeller
         fdm["forces/hold-down"] = 0.0  # (a restart lets go: the loop that holds a hang holds it again)
-        if getattr(self, "_raw", None) is not None:
-            self._raw.hold_specific_force(False)
+        self._raw.hold_specific_force(False)
         if self._init_kind == "ground":
-            th = math.radians(self.info.defaults.get("params/ground-pitch-deg", 0.0))
-            depth = max(-x * math.sin(th) + z * math.cos(th) for x, _y, z in self.info.contacts_body_m)
-            fdm["ic/theta-rad"] = th
-            fdm["ic/h-agl-ft"] = (depth + 0.0005) / FT
+            ic.set_on_ground(fdm, self.info)
         else:
             fdm["ic/h-agl-ft"] = self._init_alt / FT
-            th, a, b, v = 0.0, 0.0, 0.0, self._init_speed
             if cfg.airframe == "agile_fixed_wing":
                 from plant.physics.trim import initial_trim
-                self.trim = initial_trim(self, v)
-                if self.trim is not None:
-                    th = a = self.trim.alpha_rad
-                    b = self.trim.beta_rad
-                else:
-                    th, v = math.pi / 2 - 1e-6, 0.0  # hang nose-up on the propeller
-                    self.hanging = True
-            fdm["ic/theta-rad"] = th
-            fdm["ic/u-fps"] = v * math.cos(a) * math.cos(b) / FT
-            fdm["ic/v-fps"] = v * math.sin(b) / FT
-            fdm["ic/w-fps"] = v * math.sin(a) * math.cos(b) / FT
+                self.trim = initial_trim(self, self._init_speed, self._init_alt)
+                self.hanging = self.trim is None
+            ic.set_flight(fdm, self._init_speed, self.trim, self.hanging)
         if not fdm.run_ic():
             raise PlantModelError(self.info.aircraft_file, "JSBSim run_ic failed")
 
@@ -187,6 +171,11 @@ class Plant:
     def fdm(self):
         """The JSBSim FGFDMExec (for tests, trim and diagnostics)."""
         return self._fdm
+
+    @property
+    def sensor_config(self) -> SensorConfig:
+        """The sensor models' configuration (noise densities, rates, delays: plant/sensors/models.py)."""
+        return self._sensor_cfg
 
     @property
     def time_us(self) -> int:
@@ -210,11 +199,12 @@ class Plant:
         self._raw.hold_specific_force(on)
         self._truth_k = self._sample_k = -1  # what was read before no longer holds
 
-    def set_actuators(self, controls: Sequence[float], armed: bool) -> None:
+    def set_actuators(self, controls: Sequence[float], armed: bool, prime: bool = False) -> None:
         """controls[i] -> output i: motors [0, 1] (0 idle .. 1 max speed), servos [-1, 1].
         NaN/inf -> 0, out of range -> clamped; both counted in ``bad_actuator_values``.
-        Disarmed: motors stopped, servos 0. Before the first step of an air start, the motor
-        and servo states start at the commanded values."""
+        Disarmed: motors stopped, servos 0. Before the first step of an air start, and with ``prime`` (trim:
+        the accelerations at these actuator positions), the motor and servo states start at the commanded
+        values instead of slewing to them."""
         bad = 0
         n_in = len(controls)
         for i, motor in enumerate(self._motor):
@@ -233,7 +223,7 @@ class Plant:
             self._ctl[i](v if (armed or motor) else 0.0)
         self._armed_node(1.0 if armed else 0.0)
         self.bad_actuator_values += bad
-        if not self._primed:
+        if prime or not self._primed:
             self._prime_states()
 
     def _prime_states(self) -> None:
@@ -277,13 +267,9 @@ class Plant:
     def _make_truth(self) -> Truth:
         r = self._raw
         lat, lon, alt, vn, ve, vd = r.gps_state()
-        a = r._a
-        w = r._w
-        gx, gy, gz = (f() for f in r._gear)
         return Truth(self.time_us, self._frame.ned_from_geodetic(lat, lon, alt), (vn, ve, vd),
-                     euler_to_q(*r.euler()), (w[0](), w[1](), w[2]()),
-                     (a[0]() * FT, a[1]() * FT, a[2]() * FT), lat, lon, alt, r._vt() * FT,
-                     (gx * gx + gy * gy + gz * gz) > 1e-12)
+                     euler_to_q(*r.euler()), r.omega_b_rad_s(), r.accel_b_m_s2(), lat, lon, alt, r.airspeed_m_s(),
+                     r.on_ground())
 
     def hil_state(self) -> tuple:
         """What HIL_STATE_QUATERNION carries, straight from JSBSim (no :class:`Truth` object, no local
@@ -291,9 +277,8 @@ class Plant:
         airspeed_m_s)``, the same values as :attr:`truth`'s fields."""
         r = self._raw
         lat, lon, alt, vn, ve, vd = r.gps_state()
-        a, w = r._a, r._w
-        return (euler_to_q(*r.euler()), (w[0](), w[1](), w[2]()), lat, lon, alt, (vn, ve, vd),
-                (a[0]() * FT, a[1]() * FT, a[2]() * FT), r._vt() * FT)
+        return (euler_to_q(*r.euler()), r.omega_b_rad_s(), lat, lon, alt, (vn, ve, vd), r.accel_b_m_s2(),
+                r.airspeed_m_s())
 
     @property
     def sensors(self) -> SensorSample:

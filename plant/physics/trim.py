@@ -47,8 +47,7 @@ def _residual(plant, speed: float, x: np.ndarray) -> np.ndarray:
     fdm["ic/u-fps"] = speed * math.cos(a) * math.cos(b) / FT
     fdm["ic/v-fps"] = speed * math.sin(b) / FT
     fdm["ic/w-fps"] = speed * math.sin(a) * math.cos(b) / FT
-    plant._primed = False
-    plant.set_actuators([float(v) for v in x[2:]], armed=True)   # primes the actuator states
+    plant.set_actuators([float(v) for v in x[2:]], armed=True, prime=True)  # the actuator states at the commands
     return np.array([fdm["accelerations/udot-ft_sec2"] * FT, fdm["accelerations/vdot-ft_sec2"] * FT,
                      fdm["accelerations/wdot-ft_sec2"] * FT, fdm["accelerations/pdot-rad_sec2"],
                      fdm["accelerations/qdot-rad_sec2"], fdm["accelerations/rdot-rad_sec2"]])
@@ -94,16 +93,14 @@ def trim_level(plant, speed_m_s: float, iterations: int = 25, tol: float = 1e-6)
                       float(np.max(np.abs(r))), fdm["propulsion/prop/rpm"], fdm["propulsion/prop/thrust-N"])
 
 
-def initial_trim(plant, speed_m_s: float) -> TrimResult | None:
-    """Trim for an air start; None below MIN_TRIM_SPEED_M_S (the plant then starts hanging
-    nose-up on its propeller, pitch 90 deg)."""
+def initial_trim(plant, speed_m_s: float, alt_agl_m: float) -> TrimResult | None:
+    """Trim for an air start ``alt_agl_m`` above home; None below MIN_TRIM_SPEED_M_S (the plant then starts
+    hanging nose-up on its propeller, pitch 90 deg)."""
     if speed_m_s < MIN_TRIM_SPEED_M_S:
         return None
     fdm = plant.fdm
     fdm["ic/lat-geod-deg"] = plant.cfg.home_lat_deg
     fdm["ic/long-gc-deg"] = plant.cfg.home_lon_deg
     fdm["ic/terrain-elevation-ft"] = plant.cfg.home_alt_m / FT
-    fdm["ic/h-agl-ft"] = plant._init_alt / FT
-    res = trim_level(plant, speed_m_s)
-    plant._primed = False
-    return res
+    fdm["ic/h-agl-ft"] = alt_agl_m / FT
+    return trim_level(plant, speed_m_s)

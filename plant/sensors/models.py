@@ -141,7 +141,7 @@ def _gm_step(sigma_rw: float, tau: float, dt: float) -> tuple[float, float]:
 
 class SensorModel:
     """Produces :class:`SensorSample` values from raw plant state (``reader``, see
-    plant/physics/model.py ``_RawReader``). The plant calls :meth:`on_step` when the step index
+    plant/physics/jsbsim_io.py ``RawReader``). The plant calls :meth:`on_step` when the step index
     reaches :attr:`next_event` and :meth:`sample` when someone reads the sensors."""
 
     def __init__(self, cfg: SensorConfig, seed: np.random.SeedSequence, physics_hz: float,

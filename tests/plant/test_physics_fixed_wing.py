@@ -61,8 +61,7 @@ def test_cruise_holds_altitude_for_10_s_with_a_trivial_wings_leveller():
 
 
 def _accels(p, controls):
-    p._primed = False
-    p.set_actuators(controls, True)
+    p.set_actuators(controls, True, prime=True)
     f = p.fdm
     return np.array([f["accelerations/udot-ft_sec2"] * 0.3048, f["accelerations/pdot-rad_sec2"],
                      f["accelerations/qdot-rad_sec2"], f["accelerations/rdot-rad_sec2"]])
@@ -90,8 +89,7 @@ def test_hover_nose_up_thrust_exceeds_weight_and_slipstream_gives_control_power(
     assert np.max(np.abs(_accels(p, list(x)))) < 1e-6
     assert 0.45 < x[0] < 0.75 and -0.8 < x[1] < 0.0 and abs(x[2]) < 0.2 and abs(x[3]) < 0.2
     # and it hangs there for a second, open loop (drifts slowly, no divergence)
-    p._primed = False
-    p.set_actuators(list(x), True)
+    p.set_actuators(list(x), True, prime=True)
     for _ in range(1000):
         p.step()
     assert abs(math.degrees(euler(p.truth.q_nb)[1]) - 90.0) < 10.0 and p.truth.airspeed_m_s < 1.5
