@@ -56,7 +56,7 @@ def bench_pixhawk_inprocess(airframe: str, seconds: float, exchange_steps: int =
     while time.perf_counter() - t0 < seconds:
         for _ in range(1000 // exchange_steps):
             loop.step()
-            loop.px.service_streams()
+            loop.face.service_streams()
         n += 1000
     for link in loop.links:
         link.close()

@@ -1,9 +1,10 @@
 """The software Pixhawk's own small flight controllers, for the modes it flies itself: Hold (AUTO.LOITER)
-and Land (AUTO.LAND) — the offboard-loss failsafe actions — and the land detector.
+and Land (AUTO.LAND), the offboard-loss failsafe actions (:class:`Navigator`; the land detector is
+:mod:`plant.pixhawk.land_detector`).
 
 Not the paper's controller and not PX4's: a plain cascaded controller good enough to stop and put
 the vehicle down, working from the *estimate* (as PX4's would) and the autopilot's own figures for
-its airframe, :class:`plant.pixhawk_airframe.PixhawkAirframe` (the ``pixhawk/*`` properties of the
+its airframe, :class:`plant.pixhawk.airframe.PixhawkAirframe` (the ``pixhawk/*`` properties of the
 JSBSim model; the plant never reads the controller's ``airframes/*.toml``).
 
 Multicopter: position (Hold) or horizontal position + descent at MPC_LAND_SPEED (Land) →
@@ -74,7 +75,15 @@ class MulticopterNav:
         self.integ = 0.0
 
     def update(self, est, dt: float, land: bool, land_speed: float) -> list[float]:
-        p, v, q, w = est.pos_ned_m, est.vel_ned_m_s, est.q_nb, est.omega_b_rad_s
+        f = self._specific_force(est, dt, land, land_speed)
+        fn = math.sqrt(f[0] ** 2 + f[1] ** 2 + f[2] ** 2)
+        tau = self._torques(est, self._attitude(f, fn))
+        return self._motor_outputs(tau, self.mass * fn)
+
+    def _specific_force(self, est, dt: float, land: bool, land_speed: float) -> list[float]:
+        """Position (Hold) or descent at ``land_speed`` (Land) -> velocity -> acceleration -> the specific force
+        wanted, NED, tilted at most TILT_MAX."""
+        p, v = est.pos_ned_m, est.vel_ned_m_s
         vn = _clip(0.8 * (self.hold[0] - p[0]), -2.0, 2.0)
         ve = _clip(0.8 * (self.hold[1] - p[1]), -2.0, 2.0)
         vd = land_speed if land else _clip(1.0 * (self.hold[2] - p[2]), -1.0, 1.0)
@@ -82,25 +91,34 @@ class MulticopterNav:
         ev = vd - v[2]
         self.integ = _clip(self.integ + 2.0 * ev * dt, -4.0, 6.0)
         ad = _clip(3.0 * ev + self.integ, -4.0, 7.0)  # on the ground this winds thrust down to ~0.3 g
-        f = [an, ae, ad - G]  # desired specific force, NED
+        f = [an, ae, ad - G]
         h_max = math.tan(self.TILT_MAX) * -f[2]
         h = math.hypot(f[0], f[1])
         if h > h_max > 0:
             f[0], f[1] = f[0] * h_max / h, f[1] * h_max / h
-        fn = math.sqrt(f[0] ** 2 + f[1] ** 2 + f[2] ** 2)
+        return f
+
+    def _attitude(self, f, fn: float):
+        """The attitude whose -z_b points along ``f`` (norm ``fn``), at the yaw held."""
         z = (-f[0] / fn, -f[1] / fn, -f[2] / fn)
         xc = (math.cos(self.yaw_sp), math.sin(self.yaw_sp), 0.0)
         y = (z[1] * xc[2] - z[2] * xc[1], z[2] * xc[0] - z[0] * xc[2], z[0] * xc[1] - z[1] * xc[0])
         yn = math.sqrt(y[0] ** 2 + y[1] ** 2 + y[2] ** 2)
         y = (y[0] / yn, y[1] / yn, y[2] / yn)
         x = (y[1] * z[2] - y[2] * z[1], y[2] * z[0] - y[0] * z[2], y[0] * z[1] - y[1] * z[0])
-        q_des = _q_from_axes(x, y, z)
+        return _q_from_axes(x, y, z)
+
+    def _torques(self, est, q_des) -> list[float]:
+        """P on the quaternion error -> rate setpoints -> P on the rates -> torques J alpha."""
+        q, w = est.q_nb, est.omega_b_rad_s
         qe = quat_mul((q[0], -q[1], -q[2], -q[3]), q_des)
         s = 2.0 if qe[0] >= 0 else -2.0
         k_att, k_rate = (6.0, 6.0, 2.5), (18.0, 18.0, 6.0)
         rate_sp = [_clip(k_att[i] * s * qe[i + 1], -3.0, 3.0) for i in range(3)]
-        tau = [self.J[i] * k_rate[i] * (rate_sp[i] - w[i]) for i in range(3)]
-        thrust = self.mass * fn
+        return [self.J[i] * k_rate[i] * (rate_sp[i] - w[i]) for i in range(3)]
+
+    def _motor_outputs(self, tau, thrust: float) -> list[float]:
+        """Rotor thrusts for (torques, thrust) by the inverted rotor geometry -> normalised motor speeds."""
         t_i = self.B_inv @ np.array([tau[0], tau[1], tau[2], thrust])
         out = [0.0] * self.n_out
         span = self.max_rpm - self.idle
@@ -108,15 +126,6 @@ class MulticopterNav:
             rpm = math.sqrt(max(float(t), 0.0) / self.k_t)
             out[self.out_index[k]] = _clip((rpm - self.idle) / span, 0.0, 1.0)
         return out
-
-
-    def thrust_ratio(self, outputs) -> float:
-        """Total rotor thrust of these outputs over the weight (for the land detector)."""
-        span, total = self.max_rpm - self.idle, 0.0
-        for k in self.out_index:
-            rpm = self.idle + _clip(outputs[k], 0.0, 1.0) * span
-            total += self.k_t * rpm * rpm
-        return total / (self.mass * G)
 
 
 class FixedWingNav:
@@ -162,30 +171,25 @@ def make_nav(af: PixhawkAirframe, output_names):
     return FixedWingNav(af, output_names)
 
 
-class LandDetector:
-    """Landed when slow and not pushing — held for 0.5 s. Multicopter: |v_d| < 0.5 m/s, horizontal
-    < 1 m/s, disarmed or rotor thrust below 0.7 of the weight (in free air that thrust would take the
-    vehicle down past 0.5 m/s within the 0.5 s). Fixed wing: |v_d| < 0.5 m/s, horizontal < 4 m/s,
-    disarmed or throttle below 0.25 (an agile fixed wing hovering on its propeller is slow too, but
-    needs about 0.6 throttle)."""
+class Navigator:
+    """Hold and Land as the vehicle flies them: the airframe's controller (:func:`make_nav`), started afresh from
+    the estimate whenever the vehicle starts flying one of them (:meth:`restart`: the mode was entered, or the
+    vehicle armed in it)."""
 
-    def __init__(self, multicopter: bool, landed: bool = True):
-        self.mc = multicopter
-        self.landed = landed
-        self._since_us = None
+    def __init__(self, af: PixhawkAirframe, output_names, restart: bool = False):
+        self._ctl = make_nav(af, output_names)
+        self._zero = [0.0] * len(output_names)
+        self._restart = restart
 
-    def update(self, now_us: int, est, armed: bool, thrust_ratio: float) -> bool:
-        v = est.vel_ned_m_s
-        vh = math.hypot(v[0], v[1])
-        if self.mc:
-            cond = abs(v[2]) < 0.5 and vh < 1.0 and (not armed or thrust_ratio < 0.7)
-        else:
-            cond = abs(v[2]) < 0.5 and vh < 4.0 and (not armed or thrust_ratio < 0.25)
-        if not cond:
-            self.landed, self._since_us = False, None
-        elif not self.landed:
-            if self._since_us is None:
-                self._since_us = now_us
-            elif now_us - self._since_us >= 500_000:
-                self.landed = True
-        return self.landed
+    def restart(self) -> None:
+        self._restart = True
+
+    def outputs(self, est, dt: float, land: bool, land_speed_m_s: float, landed: bool) -> list[float]:
+        """The outputs for Hold (``land`` false) or Land at ``land_speed_m_s``; zero once landed in Land (spooled
+        down, waiting for the auto-disarm)."""
+        if self._restart:
+            self._ctl.reset(est)
+            self._restart = False
+        if land and landed:
+            return list(self._zero)
+        return self._ctl.update(est, dt, land, land_speed_m_s)

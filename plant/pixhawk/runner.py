@@ -37,7 +37,7 @@ Speed in lockstep (``pipeline``, ``spin_s``):
 - **pipeline** (default on): the streams built from the estimate alone (ODOMETRY, ATTITUDE*,
   LOCAL/GLOBAL_POSITION) of a period's end go out at its *start*, right after the actuator message
   that grants it, when the estimate is already known then: it stands for the truth ``EST_DELAY`` (5 ms)
-  earlier, and the truth arrives once per 5 ms exchange (:meth:`SoftwarePixhawk.service_streams_ahead`).
+  earlier, and the truth arrives once per 5 ms exchange (:meth:`plant.pixhawk.telemetry.Telemetry.service_ahead`).
   The offboard computer then computes its next setpoint while the physics steps to that state; the
   messages, their content and the simulation are the same to the bit, only their order within the
   period changes (the estimate streams before the others).
@@ -54,9 +54,6 @@ import select
 import time
 
 from plant.link import InProcessLink
-from plant.pixhawk.vehicle import MODES
-
-OFFBOARD_MODE = MODES["OFFBOARD"]
 
 _yield = getattr(os, "sched_yield", lambda: None)
 
@@ -68,6 +65,7 @@ class PixhawkLoop:
                  lockstep_wait_s: float = 0.5, frozen_start: bool = False, pipeline: bool = True,
                  spin_s: float = 0.002, log=print):
         self.plant, self.bridge, self.px, self.links = plant, bridge, pixhawk, list(links)
+        self.face = pixhawk.mavlink  # what the loop needs of a face: handle, streams, keep-alive
         self.lockstep_enabled = lockstep
         self.factor = realtime_factor
         self.wait_s = lockstep_wait_s
@@ -79,6 +77,7 @@ class PixhawkLoop:
         self.budget = 0
         self.step_us = 0
         self.period_us = 0
+        self._waiting_since: float | None = None  # wall time the engaged loop started waiting for a grant
         self._last_stamp_us = None
         self.fallbacks = 0
         self.lockstep_periods = 0
@@ -107,7 +106,8 @@ class PixhawkLoop:
 
     def _hold_step(self) -> None:
         """A hanging start: let go ``HANG_RELEASE_S`` after the Pixhawk is armed in OFFBOARD (module docstring)."""
-        if not (self.px.armed and self.px.mode == OFFBOARD_MODE):  # flown, not only selected (a failsafe)
+        commander = self.px.commander
+        if not (commander.armed and commander.mode == "OFFBOARD"):  # flown, not only selected (a failsafe)
             self._release_at_us = None
             return
         now = self.plant.time_us
@@ -135,7 +135,7 @@ class PixhawkLoop:
                 msg = link.next_message()
                 if msg is None:
                     break
-                if self.px.handle(msg, link) and self.lockstep_enabled:
+                if self.face.handle(msg, link) and self.lockstep_enabled:
                     self._grant(msg)
                     return True
         return False
@@ -152,7 +152,7 @@ class PixhawkLoop:
         steps = max(1, int(round(period / self.step_us)))
         if not self.engaged:
             if self.frozen_start and not self._ever_engaged:
-                self.px.reset_stream_schedule()
+                self.face.reset_stream_schedule()
             self.engaged = self._ever_engaged = True
             self.log(f"lockstep: engaged at t={self.plant.time_us / 1e6:.3f} s, "
                      f"{steps * self.step_us / 1000:.1f} ms per actuator message")
@@ -160,7 +160,7 @@ class PixhawkLoop:
         self.budget += steps
         if self.pipeline and self.budget == steps:
             t = self.plant.time_us
-            self.px.service_streams_ahead(t + steps * self.step_us, t + self.step_us)
+            self.face.service_streams_ahead(t + steps * self.step_us, t + self.step_us)
 
     def _wait(self, timeout: float, spin: bool = False) -> None:
         """Sleep until a link has input or ``timeout``; with ``spin``, poll for up to ``spin_s`` first."""
@@ -182,7 +182,8 @@ class PixhawkLoop:
         """Run until ``should_stop()`` is true (or ``max_sim_s`` of simulation time has passed)."""
         end_us = None if max_sim_s is None else self.plant.time_us + int(max_sim_s * 1e6)
         next_status = time.monotonic() + status_every_s
-        waiting_since = None
+        self._waiting_since = None
+        face = self.face
         while not should_stop():
             if end_us is not None and self.plant.time_us >= end_us:
                 break
@@ -190,44 +191,48 @@ class PixhawkLoop:
             if status is not None and wall >= next_status:
                 next_status = wall + status_every_s
                 status(self)
-            if wall - self.px.last_heartbeat_wall > 1.0:
-                # simulation time crawls (lockstep with a slow sender, frozen start): keep peers such as
-                # MAVSDK, which time out after a few seconds without a HEARTBEAT, connected
-                self.px.heartbeat_now()
+            face.keep_alive(wall)
             if self.engaged:
-                if self.budget > 0:
+                if self.budget > 0:  # the granted period, one physics step per turn (stop stays responsive)
                     self.step()
                     self.budget -= 1
                     if self.budget == 0:
                         self.lockstep_periods += 1
-                        self.px.service_streams()
+                        face.service_streams()
                     continue
-                if self._pump():
-                    waiting_since = None
-                    continue
-                now = time.monotonic()
-                waiting_since = waiting_since or now
-                if now - waiting_since > self.wait_s:
-                    self.fallbacks += 1
-                    self.engaged = False
-                    waiting_since = None
-                    self.log(f"lockstep: no actuator message for {self.wait_s:.2f} s at "
-                             f"t={self.plant.time_us / 1e6:.3f} s; running in real time")
-                    self._rebase()
-                    continue
-                self._wait(min(0.1, self.wait_s - (now - waiting_since)), spin=True)  # stay responsive to stop
+                self._await_grant()
                 continue
             if self.frozen_start and not self._ever_engaged:
                 self._frozen_tick()
                 continue
             self._realtime_tick()
 
+    def _await_grant(self) -> None:
+        """Lockstep, the period done: take the next message, or wait for one; fall back to real time when no
+        actuator message came for ``lockstep_wait_s``."""
+        if self._pump():
+            self._waiting_since = None
+            return
+        now = time.monotonic()
+        if self._waiting_since is None:
+            self._waiting_since = now
+        waited = now - self._waiting_since
+        if waited > self.wait_s:
+            self.fallbacks += 1
+            self.engaged = False
+            self._waiting_since = None
+            self.log(f"lockstep: no actuator message for {self.wait_s:.2f} s at "
+                     f"t={self.plant.time_us / 1e6:.3f} s; running in real time")
+            self._rebase()
+            return
+        self._wait(min(0.1, self.wait_s - waited), spin=True)  # stay responsive to stop
+
     def _realtime_tick(self) -> None:
         target = self._rt_sim0 + (time.monotonic() - self._rt_wall0) * 1e6 * self.factor
         n = 0
         while self.plant.time_us + self.step_us <= target and n < 50:
             self.step()
-            self.px.service_streams()
+            self.face.service_streams()
             n += 1
         if target - self.plant.time_us > 200_000:  # machine too slow for real time: do not spiral
             self._rebase()
@@ -238,7 +243,7 @@ class PixhawkLoop:
 
     def _frozen_tick(self) -> None:
         schedule = self._rt_sim0 + int((time.monotonic() - self._rt_wall0) * 1e6)
-        self.px.service_streams(schedule_us=schedule)
+        self.face.service_streams(schedule_us=schedule)
         if not self._pump():
             self._wait(0.002)
 
@@ -262,8 +267,8 @@ def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.
 
     from plant.pixhawk.params import sensor_mirrors
     af = from_model(plant.info)  # the autopilot's own figures, from the plant's JSBSim model
-    # the plant's sensor knobs as read-only parameters (plant._sensor_cfg: plant/physics/model.py)
-    params = {**sensor_mirrors(getattr(plant, "_sensor_cfg", None)), **(params or {})}
+    # the plant's sensor knobs as read-only parameters (plant/sensors/models.py)
+    params = {**sensor_mirrors(plant.sensor_config), **(params or {})}
     bridge_end, px_end = InProcessLink.pair()
     bridge = HilBridge(plant, bridge_end, steps_per_exchange=exchange_steps, log=log)
     px = SoftwarePixhawk(airframe=af, output_names=plant.output_names, hil_link=px_end,

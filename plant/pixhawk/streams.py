@@ -1,5 +1,6 @@
 """Telemetry streams of the software Pixhawk: per-link intervals on simulation time, and the message
-builders (what PX4's mavlink module sends, from our estimate and the HIL sensor data).
+builders (what PX4's mavlink module sends, from our estimate and the HIL sensor data). The service that sends
+them on each link is :class:`plant.pixhawk.telemetry.Telemetry`.
 
 Each link has its own intervals (PX4: per MAVLink instance), set with MAV_CMD_SET_MESSAGE_INTERVAL
 (511). Intervals are whole microseconds of simulation time, at least one physics step (so up to
@@ -12,6 +13,10 @@ or MAV_FRAME_LOCAL_NED with the velocity in NED when the parameter MAV_ODOM_VFRA
 send). Rates are body
 FRD. ``time_usec`` is the time of the truth sample the estimate stands for (PX4's timestamp_sample).
 Covariances carry the estimator's configured variances on their diagonals.
+
+A builder is ``b_NAME(src, now_us, est) -> message | None``: ``src`` is what it reads the vehicle from
+(:class:`plant.pixhawk.telemetry.StreamSource`: its commander, flight stack, HIL sensors, estimator, parameters,
+home, counters), ``est`` the estimate at ``now_us`` (None if there is none and the message does not need one).
 """
 
 from __future__ import annotations
@@ -21,6 +26,7 @@ import math
 from pymavlink.dialects.v20 import common as mavlink
 
 from mavcodec import constructor
+from plant.pixhawk.mav_modes import base_mode, custom_mode, system_status
 
 M = mavlink
 _odometry = constructor(M.MAVLink_odometry_message)
@@ -119,42 +125,43 @@ def _ms(t_us: int) -> int:
     return (t_us // 1000) & 0xFFFFFFFF
 
 
-def b_heartbeat(px, now, est):
-    return M.MAVLink_heartbeat_message(px.mav_type, M.MAV_AUTOPILOT_PX4, px.base_mode(), px.custom_mode(),
-                                       px.system_status(), 3)
+def b_heartbeat(src, now, est):
+    c = src.commander
+    return M.MAVLink_heartbeat_message(src.mav_type, M.MAV_AUTOPILOT_PX4, base_mode(c.mode, c.armed),
+                                       custom_mode(c.mode), system_status(c), 3)
 
 
-def b_sys_status(px, now, est):
-    health = _SENSORS if px.estimator.ready else 0
+def b_sys_status(src, now, est):
+    health = _SENSORS if src.estimator.ready else 0
     return M.MAVLink_sys_status_message(_SENSORS, _SENSORS, health, 100, 0xFFFF, -1, -1, 0,
-                                        px.stats.bad_frames_total(), 0, 0, 0, 0)
+                                        src.stats.bad_frames_total(), 0, 0, 0, 0)
 
 
-def b_gps_raw_int(px, now, est):
-    g = px.last_gps
+def b_gps_raw_int(src, now, est):
+    g = src.sensors.gps
     if g is None:
         return M.MAVLink_gps_raw_int_message(now, 0, 0, 0, 0, 65535, 65535, 65535, 65535, 0)
     return M.MAVLink_gps_raw_int_message(g.time_usec, g.fix_type, g.lat, g.lon, g.alt, g.eph, g.epv, g.vel,
                                          g.cog, g.satellites_visible)
 
 
-def b_attitude(px, now, est):
+def b_attitude(src, now, est):
     r, p, y = est.euler_rad()
     w = est.omega_b_rad_s
     return M.MAVLink_attitude_message(_ms(now), r, p, y, w[0], w[1], w[2])
 
 
-def b_attitude_quaternion(px, now, est):
+def b_attitude_quaternion(src, now, est):
     q, w = est.q_nb, est.omega_b_rad_s
     return M.MAVLink_attitude_quaternion_message(_ms(now), q[0], q[1], q[2], q[3], w[0], w[1], w[2])
 
 
-def b_local_position_ned(px, now, est):
+def b_local_position_ned(src, now, est):
     p, v = est.pos_ned_m, est.vel_ned_m_s
     return M.MAVLink_local_position_ned_message(_ms(now), p[0], p[1], p[2], v[0], v[1], v[2])
 
 
-def b_global_position_int(px, now, est):
+def b_global_position_int(src, now, est):
     v = est.vel_ned_m_s
     hdg = int(round(math.degrees(est.euler_rad()[2]) * 100)) % 36000
     return M.MAVLink_global_position_int_message(
@@ -162,15 +169,15 @@ def b_global_position_int(px, now, est):
         int(round(-est.pos_ned_m[2] * 1000)), _i16(v[0] * 100), _i16(v[1] * 100), _i16(v[2] * 100), hdg)
 
 
-def b_vfr_hud(px, now, est):
+def b_vfr_hud(src, now, est):
     v = est.vel_ned_m_s
     hdg = int(round(math.degrees(est.euler_rad()[2]))) % 360
     return M.MAVLink_vfr_hud_message(est.airspeed_m_s, math.hypot(v[0], v[1]), hdg,
-                                     int(round(100 * px.throttle())), est.alt_msl_m, -v[2])
+                                     int(round(100 * src.flight.throttle())), est.alt_msl_m, -v[2])
 
 
-def b_highres_imu(px, now, est):
-    s = px.last_imu
+def b_highres_imu(src, now, est):
+    s = src.sensors.imu
     if s is None:
         return None
     return M.MAVLink_highres_imu_message(s.time_usec, s.xacc, s.yacc, s.zacc, s.xgyro, s.ygyro, s.zgyro,
@@ -178,8 +185,8 @@ def b_highres_imu(px, now, est):
                                          s.pressure_alt, s.temperature, s.fields_updated & 0x1FFF, 0)
 
 
-def b_scaled_pressure(px, now, est):
-    s = px.last_imu
+def b_scaled_pressure(src, now, est):
+    s = src.sensors.imu
     if s is None:
         return None
     return M.MAVLink_scaled_pressure_message(_ms(now), s.abs_pressure, s.diff_pressure, int(s.temperature * 100))
@@ -198,49 +205,51 @@ def _covariances(c) -> tuple[list[float], list[float]]:
     return _odometry_cov[1], _odometry_cov[2]
 
 
-def b_odometry(px, now, est):
+def b_odometry(src, now, est):
     p, q, w = est.pos_ned_m, est.q_nb, est.omega_b_rad_s
-    if px.params.get_int("MAV_ODOM_VFRAME") == 1:
+    if src.params.get_int("MAV_ODOM_VFRAME") == 1:
         child, v = M.MAV_FRAME_LOCAL_NED, est.vel_ned_m_s
     else:
         child, v = M.MAV_FRAME_BODY_FRD, est.vel_body_m_s()
-    pose, vel = _covariances(px.estimator.cfg)
+    pose, vel = _covariances(src.estimator.cfg)
     return _odometry(est.time_us, M.MAV_FRAME_LOCAL_NED, child, p[0], p[1], p[2], q, v[0], v[1], v[2],
                      w[0], w[1], w[2], pose, vel, 0, M.MAV_ESTIMATOR_TYPE_AUTOPILOT, 100)
 
 
-def b_extended_sys_state(px, now, est):
-    landed = M.MAV_LANDED_STATE_ON_GROUND if px.landed else M.MAV_LANDED_STATE_IN_AIR
-    if px.mode_name() == "LAND" and not px.landed:
+def b_extended_sys_state(src, now, est):
+    on_ground = src.flight.landed
+    landed = M.MAV_LANDED_STATE_ON_GROUND if on_ground else M.MAV_LANDED_STATE_IN_AIR
+    if src.commander.mode == "LAND" and not on_ground:
         landed = M.MAV_LANDED_STATE_LANDING
     return M.MAVLink_extended_sys_state_message(M.MAV_VTOL_STATE_UNDEFINED, landed)
 
 
-def b_home_position(px, now, est):
-    o = px.origin
+def b_home_position(src, now, est):
+    o = src.home
     return M.MAVLink_home_position_message(int(round(o.lat0 * 1e7)), int(round(o.lon0 * 1e7)),
                                            int(round(o.alt0 * 1000)), 0.0, 0.0, 0.0, [1.0, 0.0, 0.0, 0.0],
                                            0.0, 0.0, 0.0, now)
 
 
-def b_actuator_output_status(px, now, est):
-    out = list(px.outputs) + [0.0] * (32 - len(px.outputs))
-    return M.MAVLink_actuator_output_status_message(now, (1 << len(px.outputs)) - 1, out)
+def b_actuator_output_status(src, now, est):
+    outputs = src.flight.outputs
+    out = list(outputs) + [0.0] * (32 - len(outputs))
+    return M.MAVLink_actuator_output_status_message(now, (1 << len(outputs)) - 1, out)
 
 
-def b_autopilot_version(px, now, est):
+def b_autopilot_version(src, now, est):
     caps = (M.MAV_PROTOCOL_CAPABILITY_MAVLINK2 | M.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
             | M.MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_BYTEWISE | M.MAV_PROTOCOL_CAPABILITY_FLIGHT_TERMINATION)
     version = (1 << 24) | (13 << 16) | (3 << 8) | 0xFF  # reports "1.13.3 release": 139 passthrough era
     return M.MAVLink_autopilot_version_message(caps, version, version, 0, 0, [0] * 8, [0] * 8, [0] * 8,
-                                               0, 0, 0x5E1F0000 + px.sysid)
+                                               0, 0, 0x5E1F0000 + src.sysid)
 
 
 def _i16(x: float) -> int:
     return max(-32768, min(32767, int(round(x))))
 
 
-_BUILDERS = {
+BUILDERS = {
     HEARTBEAT: b_heartbeat, SYS_STATUS: b_sys_status, GPS_RAW_INT: b_gps_raw_int, ATTITUDE: b_attitude,
     ATTITUDE_QUATERNION: b_attitude_quaternion, LOCAL_POSITION_NED: b_local_position_ned,
     GLOBAL_POSITION_INT: b_global_position_int, VFR_HUD: b_vfr_hud, HIGHRES_IMU: b_highres_imu,

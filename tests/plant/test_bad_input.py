@@ -93,7 +93,7 @@ def test_bad_actuator_values_and_wrong_state_are_refused_announced_and_counted()
         _still_answers(c)
         assert st.refused_disarmed == 1 and st.refused_not_offboard == 1
         assert st.rejected_nan == 1 and st.rejected_range == 1 and st.bad_group == 1
-        assert loop.px.outputs == [0.0] * 4, "nothing reached the motors"
+        assert loop.px.flight.outputs == [0.0] * 4, "nothing reached the motors"
         assert c.command(M.MAV_CMD_DO_SET_MODE, CUSTOM, 6, 0).result == M.MAV_RESULT_ACCEPTED
         c.actuators([-0.5, 0.3, 0.3, 0.3])  # negative motor command: clamped to 0 and counted
         c.recv("HEARTBEAT")

@@ -38,7 +38,7 @@ for af, initial in (("quadrotor", "air:5:0"), ("agile_fixed_wing", "air:30:9")):
     cfg = PlantConfig(airframe=af, initial=initial, seed=2)
     loop = build_software_pixhawk(Plant(cfg), cfg, mavlink_url=None, gcs_url=None, log=lambda s: None)
     for mode in ("HOLD", "LAND"):
-        loop.px.set_mode(mode)
+        loop.px.commander.select_mode(mode, loop.px.flight.now_us)
         for _ in range(200):
             loop.step()
 print(json.dumps(opened))

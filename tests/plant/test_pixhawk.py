@@ -100,11 +100,11 @@ def test_without_mav_fwdextsp_setpoints_are_dropped_and_give_no_offboard_signal(
         assert c.saw_text("MAV_FWDEXTSP=0")
         ack = c.command(M.MAV_CMD_DO_SET_MODE, M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, 6, 0)
         assert ack.result == M.MAV_RESULT_TEMPORARILY_REJECTED
-        assert st.setpoints_applied == 0 and px.setpoint is None and px.outputs == [0.0] * 4
+        assert st.setpoints_applied == 0 and px.flight.setpoint is None and px.flight.outputs == [0.0] * 4
         c.send(M.MAVLink_param_set_message(1, 1, b"MAV_FWDEXTSP", 1, M.MAV_PARAM_TYPE_INT32))
         assert c.recv("PARAM_VALUE", cond=lambda m: m.param_id == "MAV_FWDEXTSP") is not None
         assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
-        assert _stream_until(c, loop, lambda: px.setpoint is not None)
+        assert _stream_until(c, loop, lambda: px.flight.setpoint is not None)
         assert c.command(M.MAV_CMD_DO_SET_MODE, M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, 6, 0).result == M.MAV_RESULT_ACCEPTED
         assert _stream_until(c, loop, lambda: st.setpoints_applied >= 5)
         assert px.mode_name() == "OFFBOARD" and st.failsafes == 0

@@ -42,7 +42,10 @@ def _gap(c, loop, ticks):
 
 
 def test_the_failsafe_lands_while_offboard_stays_selected_and_setpoints_hand_it_back():
-    with lockstep_vehicle() as (c, loop, logs):
+    # wait_s 5: the Land HEARTBEAT awaited below is the wall-clock keep-alive (up to 1 s away; the failsafe's own
+    # one went by among the ODOMETRYs); the default 0.5 s would fall back to real time meanwhile, and the ODOMETRYs
+    # queued then would answer the ticks that follow before the vehicle had taken them
+    with lockstep_vehicle(wait_s=5.0) as (c, loop, logs):
         od = _fly_offboard(c)
         assert -od.z > 0.3 and loop.px.mode_name() == "OFFBOARD"
         _gap(c, loop, 160)  # 0.8 s < COM_OF_LOSS_T = 1 s: nothing happens
@@ -50,17 +53,17 @@ def test_the_failsafe_lands_while_offboard_stays_selected_and_setpoints_hand_it_
         _tick(c, HOVER)
         _gap(c, loop, 240)  # 1.2 s: lost
         px = loop.px
-        assert px.stats.failsafes == 1 and px.failsafe and 1.0 < px.stats.last_offboard_gap_s <= 1.01
-        assert px.mode_name() == "LAND" and px.offboard_selected and px.armed  # COM_OBL_ACT 0 = Land
+        assert px.stats.failsafes == 1 and px.commander.failsafe and 1.0 < px.stats.last_offboard_gap_s <= 1.01
+        assert px.mode_name() == "LAND" and px.commander.offboard_selected and px.armed  # COM_OBL_ACT 0 = Land
         assert c.saw_text("Failsafe: no offboard") and c.recv("HEARTBEAT", 5.0, cond=lambda h: h.custom_mode == LAND)
         for _ in range(3):  # setpoints again: back in OFFBOARD by itself, as PX4 v1.13 does
             _tick(c, HOVER)
-        assert px.mode_name() == "OFFBOARD" and not px.failsafe and px.stats.failsafes == 1
+        assert px.mode_name() == "OFFBOARD" and not px.commander.failsafe and px.stats.failsafes == 1
         assert c.saw_text("Failsafe mode deactivated")
         assert c.recv("HEARTBEAT", 5.0, cond=lambda h: h.custom_mode == OFFBOARD) is not None
         # selecting another mode ends OFFBOARD: a later gap is no offboard loss
         assert c.command(M.MAV_CMD_DO_SET_MODE, CUSTOM, 4, 3).result == M.MAV_RESULT_ACCEPTED
-        assert not px.offboard_selected
+        assert not px.commander.offboard_selected
         _gap(c, loop, 240)
         assert px.stats.failsafes == 1 and px.mode_name() == "HOLD"
 
@@ -70,19 +73,19 @@ def test_lockdown_keeps_it_armed_with_the_outputs_off_and_disabled_keeps_the_las
         _fly_offboard(c, 100)
         _gap(c, loop, 240)
         px = loop.px
-        assert px.failsafe and px.lockdown and px.armed and px.mode_name() == "OFFBOARD"
+        assert px.commander.failsafe and px.commander.lockdown and px.armed and px.mode_name() == "OFFBOARD"
         _set(c, "MAV_FWDEXTSP", 0)  # still no setpoints for a moment: outputs off
         _tick(c, HOVER)
-        assert px.outputs == [0.0] * 4 and c.saw_text("Lockdown")
+        assert px.flight.outputs == [0.0] * 4 and c.saw_text("Lockdown")
         _set(c, "MAV_FWDEXTSP", 1)
         _tick(c, HOVER)
         _tick(c, HOVER)
-        assert not px.lockdown and px.outputs == HOVER  # setpoints again: flying on them
+        assert not px.commander.lockdown and px.flight.outputs == HOVER  # setpoints again: flying on them
     with lockstep_vehicle(params={"COM_OBL_ACT": -1}) as (c, loop, logs):
         _fly_offboard(c, 100)
         _gap(c, loop, 300)
         px = loop.px
-        assert px.stats.failsafes == 0 and px.mode_name() == "OFFBOARD" and px.outputs == HOVER
+        assert px.stats.failsafes == 0 and px.mode_name() == "OFFBOARD" and px.flight.outputs == HOVER
 
 
 def test_armed_but_never_taken_off_disarms_after_com_disarm_prflt():

@@ -101,7 +101,7 @@ def test_offboard_loss_in_lockstep_falls_back_to_real_time_and_fails_safe_within
         assert 1.0 < loop.px.stats.last_offboard_gap_s <= 1.1
         assert c.recv("HEARTBEAT", 5.0, cond=lambda h: h.custom_mode == LAND) is not None
         assert loop.fallbacks >= 1 and any("real time" in line for line in logs)
-        assert loop.px.offboard_selected  # PX4: the failsafe flies Land; OFFBOARD stays the selected mode
+        assert loop.px.commander.offboard_selected  # PX4: the failsafe flies Land; OFFBOARD stays the selected mode
         # the Pixhawk now lands by itself. To drive the clock without feeding the offboard signal, the
         # actuator messages are no longer forwarded (MAV_FWDEXTSP = 0: dropped, but they still advance
         # lockstep time); forwarded again, they would hand the vehicle back to OFFBOARD (next test)

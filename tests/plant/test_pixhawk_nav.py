@@ -16,7 +16,7 @@ def _vehicle(airframe, initial, mode, params=None):
     plant = Plant(cfg)
     loop = build_software_pixhawk(plant, cfg, mavlink_url=None, gcs_url=None, params=params, log=lambda s: None)
     assert loop.px.armed and loop.px.mode_name() == "HOLD"  # an air start is armed, in Hold
-    loop.px.set_mode(mode)
+    loop.px.commander.select_mode(mode, loop.px.flight.now_us)
     return plant, loop
 
 
@@ -39,13 +39,13 @@ def test_quadrotor_hold_keeps_position_and_altitude():
     for tr in track[20:]:
         assert abs(tr.alt_msl_m - HOME_ALT - 5.0) < 1.5
         assert math.hypot(tr.pos_ned_m[0], tr.pos_ned_m[1]) < 2.0
-    assert loop.px.armed and not loop.px.landed
+    assert loop.px.armed and not loop.px.flight.landed
 
 
 def test_quadrotor_land_descends_at_the_land_speed_touches_down_and_disarms():
     plant, loop = _vehicle("quadrotor", "air:6:0", "LAND", params={"MPC_LAND_SPEED": 1.0})
     track = _fly(plant, loop, 20.0, until=lambda: not loop.px.armed)
-    assert not loop.px.armed and loop.px.landed
+    assert not loop.px.armed and loop.px.flight.landed
     descending = [tr.vel_ned_m_s[2] for tr in track if tr.alt_msl_m - HOME_ALT > 1.0][10:]
     assert 0.6 < sum(descending) / len(descending) < 1.4  # m/s down, about MPC_LAND_SPEED
     assert track[-1].on_ground

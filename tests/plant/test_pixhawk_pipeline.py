@@ -65,7 +65,7 @@ def test_pipelined_lockstep_sends_what_the_sequential_loop_sends():
 
 def test_message_interval_minus_one_stops_a_stream_and_zero_restores_its_default():
     with vehicle(pipeline=True) as (c, loop):
-        ss = loop.px.stream_sets["offboard"]
+        ss = loop.px.mavlink.telemetry.stream_sets["offboard"]
         att = M.MAVLINK_MSG_ID_ATTITUDE
         assert c.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_ODOMETRY, 5000).result == \
             M.MAV_RESULT_ACCEPTED  # one state per period
