@@ -16,35 +16,30 @@ The actuator models (Bulka & Nahon Eq. 58 with the Eq. 64-66 torque signs for th
 slipstream-driven surfaces behind Eq. 60/67 for the fixed-wing) live in the JSBSim system files;
 see airframes/jsbsim/README.md for the models, their sources, trims and control power.
 
-PlantConfig: ``airframe`` quadrotor | agile_fixed_wing; ``physics_hz`` (50..20000, JSBSim dt);
-``seed`` (one numpy SeedSequence -> sensors, gusts, JSBSim's turbulence seed); ``sets`` mismatch
-and sensor knobs (plant/physics/params.py); ``wind`` spec (plant/physics/wind.py); ``initial`` "ground" (settled
-on the contacts for 0.6 s before t = 0) or "air:ALT_M:SPEED_M_S" (ALT above home, flying north;
-the fixed-wing starts in its level trim at SPEED, or hanging nose-up on its propeller when SPEED
-< 3 m/s; ``plant.trim`` holds the trim); home point; ``sensor_noise``; ``model_root``.
+PlantConfig and Truth: plant/physics/records.py; the initial condition: plant/physics/initial.py.
 
 Beyond the core interface: ``pop_sensors()`` (bits/GPS accumulated since the previous call, for
 readers that skip steps), ``latest_gps``/``gps_count``, ``actuator_state()`` (rpm, deg),
 ``trim``, ``hanging`` (an air start hanging on the propeller), ``hold(on)``/``held`` (JSBSim's hold-down),
-``step_index``, ``fdm`` (the FGFDMExec), ``info`` (validated model), ``close()``.
+``gusts_fired``, ``sensor_config``, ``step_index``, ``fdm`` (the FGFDMExec), ``info`` (validated model), ``close()``.
 """
 
 from __future__ import annotations
 
 import math
 import tempfile
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Sequence
 
 import numpy as np
 
 from plant import geo
-from plant.physics.model_check import ModelInfo, PlantModelError, validate_model
-from plant.physics.params import MASS_BALANCE_KNOBS, PlantConfigError, apply_property_knobs, split_sets
 from plant.physics import initial as ic
 from plant.physics.initial import FT, parse_initial
 from plant.physics.jsbsim_io import RawReader, load_fdm, patched_model_root
+from plant.physics.model_check import ModelInfo, PlantModelError, validate_model
+from plant.physics.params import MASS_BALANCE_KNOBS, PlantConfigError, apply_property_knobs, split_sets
+from plant.physics.records import PlantConfig, Truth
 from plant.rotations import euler_to_q
 from plant.sensors.models import GpsFix, SensorConfig, SensorModel, SensorSample
 from plant.physics.wind import WindDriver, WindSpecError, parse_wind
@@ -55,36 +50,6 @@ __all__ = ["Plant", "PlantConfig", "Truth", "PlantModelError", "PlantConfigError
 MODEL_ROOT = Path(__file__).resolve().parents[2] / "airframes" / "jsbsim"
 AIRFRAMES = ("quadrotor", "agile_fixed_wing")
 SETTLE_S = 0.6          # ground start: seconds of settling on the contacts before t = 0
-
-
-@dataclass(frozen=True)
-class PlantConfig:
-    airframe: str = "quadrotor"
-    physics_hz: float = 1000.0
-    seed: int = 0
-    sets: Mapping[str, float] = field(default_factory=dict)
-    wind: str = "none"
-    initial: str = "ground"          # "ground" | "air:ALT_M[:SPEED_M_S]" (ALT above home)
-    home_lat_deg: float = geo.DEFAULT_HOME[0]
-    home_lon_deg: float = geo.DEFAULT_HOME[1]
-    home_alt_m: float = geo.DEFAULT_HOME[2]
-    sensor_noise: bool = True
-    model_root: str | None = None     # JSBSim root dir; default airframes/jsbsim
-
-
-@dataclass(frozen=True, slots=True)
-class Truth:
-    time_us: int
-    pos_ned_m: tuple[float, float, float]
-    vel_ned_m_s: tuple[float, float, float]
-    q_nb: tuple[float, float, float, float]
-    omega_b_rad_s: tuple[float, float, float]
-    accel_b_m_s2: tuple[float, float, float]
-    lat_deg: float
-    lon_deg: float
-    alt_msl_m: float
-    airspeed_m_s: float
-    on_ground: bool
 
 
 class Plant:
@@ -294,6 +259,11 @@ class Plant:
         s = self._sens.sample(self._k, self.time_us, since_k=self._last_pop)
         self._last_pop = self._k
         return s
+
+    @property
+    def gusts_fired(self) -> int:
+        """Discrete gusts fired so far (a ``gust`` wind spec)."""
+        return self._wind.gusts_fired
 
     @property
     def latest_gps(self) -> GpsFix | None:

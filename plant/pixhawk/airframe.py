@@ -25,7 +25,7 @@ fixed wing
 
 These are the autopilot's nominal figures: the plant's mismatch knobs (plant/physics/params.py) change the
 physics, not them — as a real vehicle differs from its autopilot's configuration. A missing or bad
-entry is a :class:`plant.model_check.PlantModelError` naming the aircraft file and the property.
+entry is a :class:`plant.physics.model_check.PlantModelError` naming the aircraft file and the property.
 """
 
 from __future__ import annotations
@@ -69,66 +69,79 @@ class PixhawkAirframe:
     surfaces: tuple[Surface, ...] = ()
 
 
-def from_model(info: ModelInfo) -> PixhawkAirframe:
-    """The ``pixhawk/*`` figures of a validated model (``Plant.info``)."""
-    d, where = info.defaults, info.aircraft_file
-    outputs = info.outputs
+class _Props:
+    """The ``pixhawk/*`` properties of one aircraft file, read with checks that name the file and the property."""
 
-    def get(key: str, positive: bool = False) -> float:
-        if key not in d:
-            raise PlantModelError(where, f"missing <property value=...>{key}</property> (what the software "
-                                         f"Pixhawk needs: see plant/pixhawk/airframe.py)")
-        v = d[key]
+    def __init__(self, info: ModelInfo):
+        self.d, self.where, self.outputs = info.defaults, info.aircraft_file, info.outputs
+
+    def get(self, key: str, positive: bool = False) -> float:
+        if key not in self.d:
+            raise PlantModelError(self.where, f"missing <property value=...>{key}</property> (what the software "
+                                              f"Pixhawk needs: see plant/pixhawk/airframe.py)")
+        v = self.d[key]
         if positive and not v > 0.0:
-            raise PlantModelError(where, f"{key} must be > 0, not {v:g}")
+            raise PlantModelError(self.where, f"{key} must be > 0, not {v:g}")
         return v
 
-    def output(key: str, prefix: str) -> int:
-        v = get(key)
+    def output(self, key: str, prefix: str) -> int:
+        v = self.get(key)
         i = int(v)
-        if i != v or not 0 <= i < len(outputs) or not outputs[i].startswith(prefix):
-            raise PlantModelError(where, f"{key} = {v:g} is not the index of a {prefix}N output of "
-                                         f"px4_outputs {list(outputs)}")
+        if i != v or not 0 <= i < len(self.outputs) or not self.outputs[i].startswith(prefix):
+            raise PlantModelError(self.where, f"{key} = {v:g} is not the index of a {prefix}N output of "
+                                              f"px4_outputs {list(self.outputs)}")
         return i
 
-    def sign(key: str) -> float:
-        v = get(key)
+    def sign(self, key: str) -> float:
+        v = self.get(key)
         if v not in (1.0, -1.0):
-            raise PlantModelError(where, f"{key} must be +1 or -1, not {v:g}")
+            raise PlantModelError(self.where, f"{key} must be +1 or -1, not {v:g}")
         return v
 
-    def count(prefix: str) -> int:
+    def count(self, prefix: str) -> int:
         n = 0
-        while any(k.startswith(f"pixhawk/{prefix}[{n}]/") for k in d):
+        while any(k.startswith(f"pixhawk/{prefix}[{n}]/") for k in self.d):
             n += 1
         return n
 
-    mav_type = get("pixhawk/mav-type")
+
+def from_model(info: ModelInfo) -> PixhawkAirframe:
+    """The ``pixhawk/*`` figures of a validated model (``Plant.info``)."""
+    props = _Props(info)
+    mav_type = props.get("pixhawk/mav-type")
     if mav_type in MULTICOPTER_TYPES:
-        rotors = tuple(Rotor(output(f"pixhawk/rotor[{i}]/output", "Motor"), get(f"pixhawk/rotor[{i}]/x-m"),
-                             get(f"pixhawk/rotor[{i}]/y-m"), sign(f"pixhawk/rotor[{i}]/yaw-sign"))
-                       for i in range(count("rotor")))
-        if len(rotors) < 3:
-            raise PlantModelError(where, f"a multicopter (pixhawk/mav-type {mav_type:g}) needs pixhawk/rotor[0..] "
-                                         f"entries for at least 3 rotors, found {len(rotors)}")
-        idle, top = get("pixhawk/idle-rpm"), get("pixhawk/max-rpm", positive=True)
-        if not 0.0 <= idle < top:
-            raise PlantModelError(where, f"pixhawk/idle-rpm {idle:g} must lie in [0, pixhawk/max-rpm {top:g})")
-        return PixhawkAirframe(
-            info.name, int(mav_type), "multicopter", get("pixhawk/mass-kg", True),
-            (get("pixhawk/ixx-kgm2", True), get("pixhawk/iyy-kgm2", True), get("pixhawk/izz-kgm2", True)),
-            get("pixhawk/kt-N_rpm2", True), get("pixhawk/kq-Nm_rpm2", True), idle, top, rotors)
+        return _multicopter(info.name, int(mav_type), props)
     if mav_type in FIXED_WING_TYPES:
-        motors = tuple(output(f"pixhawk/motor[{i}]/output", "Motor") for i in range(count("motor")))
-        surfaces = []
-        for i in range(count("surface")):
-            axis = get(f"pixhawk/surface[{i}]/axis")
-            if axis not in (0.0, 1.0, 2.0):
-                raise PlantModelError(where, f"pixhawk/surface[{i}]/axis must be 0, 1 or 2, not {axis:g}")
-            surfaces.append(Surface(output(f"pixhawk/surface[{i}]/output", "Servo"), int(axis),
-                                    sign(f"pixhawk/surface[{i}]/sign")))
-        if sorted(s.axis for s in surfaces) != [0, 1, 2]:
-            raise PlantModelError(where, "a fixed wing needs one pixhawk/surface[..] per axis (roll, pitch, yaw)")
-        return PixhawkAirframe(info.name, int(mav_type), "fixed_wing", motors=motors, surfaces=tuple(surfaces))
-    raise PlantModelError(where, f"pixhawk/mav-type {mav_type:g}: the software Pixhawk flies multicopters "
-                                 f"{sorted(MULTICOPTER_TYPES)} and fixed wings {sorted(FIXED_WING_TYPES)}")
+        return _fixed_wing(info.name, int(mav_type), props)
+    raise PlantModelError(props.where, f"pixhawk/mav-type {mav_type:g}: the software Pixhawk flies multicopters "
+                                       f"{sorted(MULTICOPTER_TYPES)} and fixed wings {sorted(FIXED_WING_TYPES)}")
+
+
+def _multicopter(name: str, mav_type: int, p: _Props) -> PixhawkAirframe:
+    rotors = tuple(Rotor(p.output(f"pixhawk/rotor[{i}]/output", "Motor"), p.get(f"pixhawk/rotor[{i}]/x-m"),
+                         p.get(f"pixhawk/rotor[{i}]/y-m"), p.sign(f"pixhawk/rotor[{i}]/yaw-sign"))
+                   for i in range(p.count("rotor")))
+    if len(rotors) < 3:
+        raise PlantModelError(p.where, f"a multicopter (pixhawk/mav-type {mav_type}) needs pixhawk/rotor[0..] "
+                                       f"entries for at least 3 rotors, found {len(rotors)}")
+    idle, top = p.get("pixhawk/idle-rpm"), p.get("pixhawk/max-rpm", positive=True)
+    if not 0.0 <= idle < top:
+        raise PlantModelError(p.where, f"pixhawk/idle-rpm {idle:g} must lie in [0, pixhawk/max-rpm {top:g})")
+    return PixhawkAirframe(
+        name, mav_type, "multicopter", p.get("pixhawk/mass-kg", True),
+        (p.get("pixhawk/ixx-kgm2", True), p.get("pixhawk/iyy-kgm2", True), p.get("pixhawk/izz-kgm2", True)),
+        p.get("pixhawk/kt-N_rpm2", True), p.get("pixhawk/kq-Nm_rpm2", True), idle, top, rotors)
+
+
+def _fixed_wing(name: str, mav_type: int, p: _Props) -> PixhawkAirframe:
+    motors = tuple(p.output(f"pixhawk/motor[{i}]/output", "Motor") for i in range(p.count("motor")))
+    surfaces = []
+    for i in range(p.count("surface")):
+        axis = p.get(f"pixhawk/surface[{i}]/axis")
+        if axis not in (0.0, 1.0, 2.0):
+            raise PlantModelError(p.where, f"pixhawk/surface[{i}]/axis must be 0, 1 or 2, not {axis:g}")
+        surfaces.append(Surface(p.output(f"pixhawk/surface[{i}]/output", "Servo"), int(axis),
+                                p.sign(f"pixhawk/surface[{i}]/sign")))
+    if sorted(s.axis for s in surfaces) != [0, 1, 2]:
+        raise PlantModelError(p.where, "a fixed wing needs one pixhawk/surface[..] per axis (roll, pitch, yaw)")
+    return PixhawkAirframe(name, mav_type, "fixed_wing", motors=motors, surfaces=tuple(surfaces))

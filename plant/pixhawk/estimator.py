@@ -195,7 +195,8 @@ class Estimator:
             n += (now_us - nxt) // TICK_US + 1
         return n
 
-    def _errors_at(self, now_us: int) -> tuple:
+    def errors_at(self, now_us: int) -> tuple:
+        """The error processes' values at ``now_us`` (read ahead when it lies beyond the latest sample)."""
         return self._err.at(self._ticks_at(now_us))
 
     def predictable(self, now_us: int, next_sample_us: int) -> bool:

@@ -3,7 +3,7 @@ block of ticks ahead: they do not depend on the truth, so the estimate at a late
 the truth sample it stands for is.
 
 The draws are ``random.gauss`` values of the estimator's ``random.Random`` in the order the model draws
-them tick by tick (:func:`_normals` reproduces ``gauss`` exactly, pair cache included): one seed gives the
+them tick by tick (:func:`normals` reproduces ``gauss`` exactly, pair cache included): one seed gives the
 same errors as drawing each value when its tick comes (tests/plant/test_estimator_blocks.py).
 """
 
@@ -17,7 +17,7 @@ BLOCK_TICKS = 1000  # ticks per block of precomputed errors: 4 s of simulation t
 _TWOPI = 2.0 * math.pi  # as random.gauss
 
 
-def _normals(rng: random.Random, k: int) -> list[float]:
+def normals(rng: random.Random, k: int) -> list[float]:
     """``k`` values of ``rng.gauss(0.0, 1.0)``, as ``k`` calls would return them (the same uniforms and
     formula, the pair cache ``gauss_next`` included), at a third of the cost."""
     out: list[float] = []
@@ -50,7 +50,7 @@ class ErrorProcesses:
     * body rates: white, ``σ w``.
 
     The trajectory is computed a block of ``BLOCK_TICKS`` ticks at a time (plain float arithmetic, the draws
-    by :func:`_normals`), so reading it ahead costs nothing extra; the numbers are those of drawing each
+    by :func:`normals`), so reading it ahead costs nothing extra; the numbers are those of drawing each
     value with ``rng.gauss`` tick by tick. :meth:`release` puts the generator back where tick-by-tick drawing
     would have left it (a reconfiguration then draws what it drew before)."""
 
@@ -122,7 +122,7 @@ class ErrorProcesses:
         for start, state in reversed(self._blocks):
             if start <= self.ticks:
                 self._rng.setstate(state)
-                _normals(self._rng, (self.ticks - start) * self.per_tick)
+                normals(self._rng, (self.ticks - start) * self.per_tick)
                 break
         self._blocks = []
 
@@ -130,7 +130,7 @@ class ErrorProcesses:
         """Run the recursions for the next ``BLOCK_TICKS`` ticks (locals only: ~1 µs per tick)."""
         rng, k = self._rng, self.per_tick
         self._blocks.append((self._off + len(self._traj) - 1, rng.getstate()))
-        w = _normals(rng, BLOCK_TICKS * k)
+        w = normals(rng, BLOCK_TICKS * k)
         append = self._traj.append
         vn, ve, vd, pn, pe, pd, en, ee, ed, xr, xp, tr, tp, xy, ty = self._state
         a_vne, b_vne, a_vd, b_vd = self.a_vne, self.b_vne, self.a_vd, self.b_vd

@@ -102,3 +102,19 @@ def test_bad_actuator_values_and_wrong_state_are_refused_announced_and_counted()
         c.actuators([float("inf"), 0.3, 0.3, 0.3])  # rejected: the last good setpoint stays
         _still_answers(c)
         assert loop.bridge.outputs[1] == pytest.approx(0.3) and st.rejected_nan == 2
+
+
+def test_commands_with_nan_or_infinite_whole_number_parameters_are_refused_not_fatal():
+    nan, inf = float("nan"), float("inf")
+    with vehicle() as (c, loop):
+        assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, nan).result == M.MAV_RESULT_UNSUPPORTED
+        assert c.command(M.MAV_CMD_DO_SET_MODE, nan, 6).result == M.MAV_RESULT_DENIED
+        assert c.command(M.MAV_CMD_DO_SET_MODE, CUSTOM, inf, 0).result == M.MAV_RESULT_DENIED
+        assert c.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, nan, 5000).result == M.MAV_RESULT_FAILED
+        assert c.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, M.MAVLINK_MSG_ID_ODOMETRY, nan).result == M.MAV_RESULT_FAILED
+        assert c.command(M.MAV_CMD_GET_MESSAGE_INTERVAL, -inf).result == M.MAV_RESULT_DENIED
+        assert c.command(M.MAV_CMD_REQUEST_MESSAGE, nan).result == M.MAV_RESULT_DENIED
+        assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
+        assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 0, nan).result == M.MAV_RESULT_ACCEPTED  # landed: no force
+        _still_answers(c)
+        assert not loop.px.armed and loop.px.stats.commands == 10

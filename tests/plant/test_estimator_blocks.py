@@ -8,7 +8,7 @@ import math
 import random
 
 from plant.pixhawk.estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample
-from plant.pixhawk.estimator_errors import TICK_US, _normals
+from plant.pixhawk.estimator_errors import TICK_US, normals
 
 HOME = (45.5048, -73.5772, 30.0)
 
@@ -16,7 +16,7 @@ HOME = (45.5048, -73.5772, 30.0)
 def test_batched_normals_are_the_gauss_calls_they_replace():
     a, b = random.Random(5), random.Random(5)
     for k in (1, 2, 3, 9, 12, 1000, 7, 0, 5):
-        assert _normals(a, k) == [b.gauss(0.0, 1.0) for _ in range(k)]
+        assert normals(a, k) == [b.gauss(0.0, 1.0) for _ in range(k)]
         assert a.gauss_next == b.gauss_next
 
 
@@ -80,7 +80,7 @@ def test_blocks_draw_what_the_tick_by_tick_model_draws_also_across_a_reconfigura
         est.push(TruthSample(k * TICK_US, *HOME, (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0), (0.0, 0.0, 0.0)))
         if k > 1:  # the first sample starts the tick schedule
             ref.tick()
-        assert est._errors_at(k * TICK_US) == ref.errors()
+        assert est.errors_at(k * TICK_US) == ref.errors()
         if k in (1500, 2700):  # mid-block: the rest of the block is given back to the generator
             cfg = cfgs[1 if k == 1500 else 2]
             est.configure(cfg)

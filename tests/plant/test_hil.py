@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import threading
+import time
 
 import pytest
 from pymavlink.dialects.v20 import common as mavlink
@@ -135,8 +136,11 @@ def test_lockstep_timeout_is_bounded_logged_and_the_simulation_goes_on():
         peer.hello()
         s0 = peer.recv_sensor(timeout_s=10.0)
         peer.actuators([0.0] * 4, lockstep=True)
-        s1 = peer.recv_sensor(timeout_s=10.0)  # lockstep now: do not answer this one
-        s2 = peer.recv_sensor(timeout_s=5.0)  # arrives after the bounded wait
+        # lockstep from the exchange that takes this message on: do not answer. Until then (a loaded machine)
+        # sensors still come at the real-time pace; s2 is the first one after the bounded wait, s1 the one before
+        s1, t1 = peer.recv_sensor(timeout_s=10.0), time.monotonic()
+        while (s2 := peer.recv_sensor(timeout_s=5.0)) is not None and time.monotonic() - t1 < 0.15:
+            s1, t1 = s2, time.monotonic()
         peer.close()
     assert s2 is not None and s2.time_usec - s1.time_usec == 4000
     assert srv.bridge.stats.lockstep_timeouts >= 1

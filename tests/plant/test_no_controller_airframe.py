@@ -15,14 +15,14 @@ import pytest
 from plant.physics.model_check import PlantModelError
 from plant.physics.model import MODEL_ROOT, Plant, PlantConfig
 from plant.pixhawk.airframe import from_model
-from tests.plant.test_no_offboard_import import _imports
+from tests.plant.test_no_offboard_import import imports_in
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_no_plant_module_imports_a_toml_reader():
     files = sorted((ROOT / "plant").rglob("*.py"))
-    bad = [f"{f.relative_to(ROOT)}:{line} imports {mod}" for f in files for line, mod in _imports(f)
+    bad = [f"{f.relative_to(ROOT)}:{line} imports {mod}" for f in files for line, mod in imports_in(f)
            if mod.split(".")[0] in ("tomllib", "tomli", "toml")]
     assert not bad, bad
 
@@ -68,18 +68,22 @@ def test_the_autopilot_figures_come_from_the_model_and_bad_ones_name_the_file(tm
     assert "quadrotor.xml" in str(err.value) and "pixhawk/rotor[2]/output" in str(err.value)
 
 
-def test_airframe_help_names_the_jsbsim_files_the_plant_really_loads():
+def test_airframe_help_names_the_jsbsim_files_the_plant_really_loads(capsys):
     """``--airframe``'s help says where the model comes from; every name it offers is a model the plant
     knows (physics.AIRFRAMES) with its JSBSim file in place, and it points at no airframes/NAME.toml."""
     import re
 
-    from plant.cli import _parser
+    from plant.cli import main
     from plant.physics.model import AIRFRAMES
 
-    action = next(a for a in _parser()._actions if "--airframe" in a.option_strings)
-    assert "airframes/jsbsim/aircraft/NAME/NAME.xml" in action.help
-    assert "airframes/NAME.toml" not in action.help
-    offered = re.search(r"\(([^)]*)\)", action.help).group(1).split(", ")
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    text = " ".join(capsys.readouterr().out.split())  # argparse wraps to the terminal's width
+    options = text[text.index("show this help message and exit"):]  # past the usage line
+    help_text = re.search(r"--airframe AIRFRAME (.*?) --mode", options).group(1)
+    assert "airframes/jsbsim/aircraft/NAME/NAME.xml" in help_text
+    assert "airframes/NAME.toml" not in help_text
+    offered = re.search(r"\(([^)]*)\)", help_text).group(1).split(", ")
     assert sorted(offered) == sorted(AIRFRAMES)
     for name in offered:
         assert (MODEL_ROOT / "aircraft" / name / f"{name}.xml").is_file(), name

@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parents[2]
 FORBIDDEN = "unicontrol_offboard"
 
 
-def _imports(path: Path) -> list[tuple[int, str]]:
+def imports_in(path: Path) -> list[tuple[int, str]]:
     tree = ast.parse(path.read_text(), filename=str(path))
     found = []
     for node in ast.walk(tree):
@@ -34,7 +34,7 @@ def _imports(path: Path) -> list[tuple[int, str]]:
 def test_static_scan_finds_no_offboard_import():
     files = sorted((ROOT / "plant").rglob("*.py"))
     assert len(files) >= 8
-    bad = [f"{f.relative_to(ROOT)}:{line} imports {mod}" for f in files for line, mod in _imports(f)
+    bad = [f"{f.relative_to(ROOT)}:{line} imports {mod}" for f in files for line, mod in imports_in(f)
            if mod == FORBIDDEN or mod.startswith(FORBIDDEN + ".")]
     assert not bad, bad
 
@@ -43,7 +43,7 @@ def test_the_scanner_sees_all_import_forms(tmp_path):
     probe = tmp_path / "probe.py"
     probe.write_text("import os\nimport unicontrol_offboard.frames as f\nfrom unicontrol_offboard import airframe\n"
                      "def g():\n    import importlib\n    return importlib.import_module('unicontrol_offboard')\n")
-    mods = [m for _, m in _imports(probe)]
+    mods = [m for _, m in imports_in(probe)]
     assert mods.count("unicontrol_offboard") == 2 and "unicontrol_offboard.frames" in mods
 
 

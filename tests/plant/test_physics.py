@@ -179,7 +179,7 @@ def test_turbulence_and_gusts_perturb_steady_wind_gives_airspeed():
     assert calm.fdm["atmosphere/turb-north-fps"] == 0.0 and calm.truth.airspeed_m_s < 1e-3
     assert turb.fdm["atmosphere/turbulence/milspec/severity"] == 3   # W20 6 m/s = 19.7 fps -> "light"
     assert max(tn) - min(tn) > 0.5 and turb.truth.airspeed_m_s > 0.05
-    assert gust._wind.gusts_fired >= 1 and gmax > 1.0
+    assert gust.gusts_fired >= 1 and gmax > 1.0
     assert wind.fdm["atmosphere/total-wind-north-fps"] == pytest.approx(3 / 0.3048)
     assert wind.truth.vel_ned_m_s[0] > 0.5          # rotor and body drag carry it downwind
 

@@ -13,6 +13,7 @@ from pymavlink.dialects.v20 import common as mavlink
 from plant.physics.model import Plant, PlantConfig
 from plant.pixhawk.runner import build_software_pixhawk
 from tests.plant.mav_peer import run_in_thread, software_pixhawk
+from tests.plant.pixhawk_steps import f2i, i2f
 
 M = mavlink
 OFFBOARD = 6 << 16
@@ -153,14 +154,6 @@ def _param(c, name, timeout_s=5.0):
     return c.recv("PARAM_VALUE", timeout_s, cond=lambda m: m.param_id == name)
 
 
-def _i2f(i: int) -> float:
-    return struct.unpack("<f", struct.pack("<i", i))[0]
-
-
-def _f2i(f: float) -> int:
-    return struct.unpack("<i", struct.pack("<f", f))[0]
-
-
 def test_parameter_protocol_list_read_set_bytewise_and_bad_values():
     with vehicle() as (c, loop):
         c.send(M.MAVLink_param_request_list_message(1, 1))
@@ -178,14 +171,14 @@ def test_parameter_protocol_list_read_set_bytewise_and_bad_values():
         assert len(seen) == next(iter(seen.values())).param_count
         assert seen["COM_OF_LOSS_T"].param_value == pytest.approx(1.0)
         assert seen["COM_DISARM_PRFLT"].param_value == pytest.approx(10.0)  # PX4 v1.13's defaults
-        assert _f2i(seen["COM_OBL_ACT"].param_value) == 0  # Land
-        assert _f2i(seen["MAV_TYPE"].param_value) == M.MAV_TYPE_QUADROTOR  # INT32 bytewise, as PX4
+        assert f2i(seen["COM_OBL_ACT"].param_value) == 0  # Land
+        assert f2i(seen["MAV_TYPE"].param_value) == M.MAV_TYPE_QUADROTOR  # INT32 bytewise, as PX4
         c.send(M.MAVLink_param_request_read_message(1, 1, b"COM_OF_LOSS_T", -1))
         assert _param(c, "COM_OF_LOSS_T").param_value == pytest.approx(1.0)
         c.send(M.MAVLink_param_set_message(1, 1, b"COM_OF_LOSS_T", 0.5, M.MAV_PARAM_TYPE_REAL32))
         assert _param(c, "COM_OF_LOSS_T").param_value == pytest.approx(0.5)
-        c.send(M.MAVLink_param_set_message(1, 1, b"COM_OBL_ACT", _i2f(1), M.MAV_PARAM_TYPE_INT32))
-        assert _f2i(_param(c, "COM_OBL_ACT").param_value) == 1
+        c.send(M.MAVLink_param_set_message(1, 1, b"COM_OBL_ACT", i2f(1), M.MAV_PARAM_TYPE_INT32))
+        assert f2i(_param(c, "COM_OBL_ACT").param_value) == 1
         assert loop.px.params.get_int("COM_OBL_ACT") == 1
         c.send(M.MAVLink_param_set_message(1, 1, b"COM_OF_LOSS_T", -3.0, M.MAV_PARAM_TYPE_REAL32))
         assert _param(c, "COM_OF_LOSS_T").param_value == pytest.approx(0.5)  # refused: old value back
@@ -194,8 +187,8 @@ def test_parameter_protocol_list_read_set_bytewise_and_bad_values():
         c.send(M.MAVLink_param_set_message(1, 1, b"NO_SUCH_PARAM", 1.0, M.MAV_PARAM_TYPE_REAL32))
         assert c.saw_text("NO_SUCH_PARAM")
         assert loop.px.stats.params_unknown == 1 and loop.px.stats.params_rejected == 2
-        c.send(M.MAVLink_param_set_message(1, 1, b"EST_ERR_EN", _i2f(0), M.MAV_PARAM_TYPE_INT32))
-        assert _f2i(_param(c, "EST_ERR_EN").param_value) == 0
+        c.send(M.MAVLink_param_set_message(1, 1, b"EST_ERR_EN", i2f(0), M.MAV_PARAM_TYPE_INT32))
+        assert f2i(_param(c, "EST_ERR_EN").param_value) == 0
         assert not loop.px.estimator.cfg.enabled
 
 

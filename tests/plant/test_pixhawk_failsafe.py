@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from tests.plant.test_pixhawk import _f2i, _i2f
-from tests.plant.test_pixhawk_lockstep import CUSTOM, LAND, _arm_offboard, _engage, _streams, _tick, lockstep_vehicle
+from tests.plant.pixhawk_steps import (CUSTOM, LAND, arm_offboard, engage, f2i, i2f, lockstep_vehicle, set_streams,
+                                      tick)
 
 M = mavlink
 OFFBOARD = 6 << 16
@@ -21,15 +21,15 @@ HOVER = [0.5] * 4  # a little above the quadrotor's hover throttle (~42 %)
 
 def _set(c, name: str, value: int) -> None:
     """An INT32 parameter, bytewise as PX4 encodes them; returns once the vehicle reports the new value."""
-    c.send(M.MAVLink_param_set_message(1, 1, name.encode(), _i2f(value), M.MAV_PARAM_TYPE_INT32))
-    assert c.recv("PARAM_VALUE", 5.0, cond=lambda m: m.param_id == name and _f2i(m.param_value) == value) is not None
+    c.send(M.MAVLink_param_set_message(1, 1, name.encode(), i2f(value), M.MAV_PARAM_TYPE_INT32))
+    assert c.recv("PARAM_VALUE", 5.0, cond=lambda m: m.param_id == name and f2i(m.param_value) == value) is not None
 
 
 def _fly_offboard(c, ticks=200):
     """Arm, OFFBOARD, climb at HOVER for ``ticks`` periods of 5 ms; returns the last ODOMETRY."""
-    _arm_offboard(c)
+    arm_offboard(c)
     for _ in range(ticks):
-        od = _tick(c, HOVER)
+        od = tick(c, HOVER)
     return od
 
 
@@ -37,7 +37,7 @@ def _gap(c, loop, ticks):
     """``ticks`` periods the vehicle does not take (MAV_FWDEXTSP = 0), then forwarded again."""
     _set(c, "MAV_FWDEXTSP", 0)
     for _ in range(ticks):
-        _tick(c, HOVER)
+        tick(c, HOVER)
     _set(c, "MAV_FWDEXTSP", 1)
 
 
@@ -50,14 +50,14 @@ def test_the_failsafe_lands_while_offboard_stays_selected_and_setpoints_hand_it_
         assert -od.z > 0.3 and loop.px.mode_name() == "OFFBOARD"
         _gap(c, loop, 160)  # 0.8 s < COM_OF_LOSS_T = 1 s: nothing happens
         assert loop.px.stats.failsafes == 0 and loop.px.mode_name() == "OFFBOARD"
-        _tick(c, HOVER)
+        tick(c, HOVER)
         _gap(c, loop, 240)  # 1.2 s: lost
         px = loop.px
         assert px.stats.failsafes == 1 and px.commander.failsafe and 1.0 < px.stats.last_offboard_gap_s <= 1.01
         assert px.mode_name() == "LAND" and px.commander.offboard_selected and px.armed  # COM_OBL_ACT 0 = Land
         assert c.saw_text("Failsafe: no offboard") and c.recv("HEARTBEAT", 5.0, cond=lambda h: h.custom_mode == LAND)
         for _ in range(3):  # setpoints again: back in OFFBOARD by itself, as PX4 v1.13 does
-            _tick(c, HOVER)
+            tick(c, HOVER)
         assert px.mode_name() == "OFFBOARD" and not px.commander.failsafe and px.stats.failsafes == 1
         assert c.saw_text("Failsafe mode deactivated")
         assert c.recv("HEARTBEAT", 5.0, cond=lambda h: h.custom_mode == OFFBOARD) is not None
@@ -75,11 +75,11 @@ def test_lockdown_keeps_it_armed_with_the_outputs_off_and_disabled_keeps_the_las
         px = loop.px
         assert px.commander.failsafe and px.commander.lockdown and px.armed and px.mode_name() == "OFFBOARD"
         _set(c, "MAV_FWDEXTSP", 0)  # still no setpoints for a moment: outputs off
-        _tick(c, HOVER)
+        tick(c, HOVER)
         assert px.flight.outputs == [0.0] * 4 and c.saw_text("Lockdown")
         _set(c, "MAV_FWDEXTSP", 1)
-        _tick(c, HOVER)
-        _tick(c, HOVER)
+        tick(c, HOVER)
+        tick(c, HOVER)
         assert not px.commander.lockdown and px.flight.outputs == HOVER  # setpoints again: flying on them
     with lockstep_vehicle(params={"COM_OBL_ACT": -1}) as (c, loop, logs):
         _fly_offboard(c, 100)
@@ -90,21 +90,21 @@ def test_lockdown_keeps_it_armed_with_the_outputs_off_and_disabled_keeps_the_las
 
 def test_armed_but_never_taken_off_disarms_after_com_disarm_prflt():
     with lockstep_vehicle(params={"COM_DISARM_PRFLT": 0.5}) as (c, loop, logs):
-        _streams(c, 200)
-        _engage(c)
+        set_streams(c, 200)
+        engage(c)
         assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
         for k in range(200):  # motors idle on the ground (MANUAL: the setpoints only drive the clock)
-            _tick(c, [0.0] * 4)
+            tick(c, [0.0] * 4)
             if not loop.px.armed:
                 break
         assert not loop.px.armed and 0.5 <= k * 0.005 <= 0.6
         assert c.saw_text("No takeoff within 0.5 s of arming")
     with lockstep_vehicle(params={"COM_DISARM_PRFLT": -1.0}) as (c, loop, logs):
-        _streams(c, 200)
-        _engage(c)
+        set_streams(c, 200)
+        engage(c)
         assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
         for _ in range(300):
-            _tick(c, [0.0] * 4)
+            tick(c, [0.0] * 4)
         assert loop.px.armed  # disabled
 
 
@@ -113,7 +113,7 @@ def test_landing_in_offboard_disarms_after_com_disarm_land():
         od = _fly_offboard(c, 200)
         assert -od.z > 0.3
         for k in range(2000):  # motors off in OFFBOARD: it falls, lands, and 2 s later disarms
-            _tick(c, [0.0] * 4)
+            tick(c, [0.0] * 4)
             if not loop.px.armed:
                 break
         assert not loop.px.armed and loop.px.mode_name() == "OFFBOARD" and loop.px.stats.failsafes == 0

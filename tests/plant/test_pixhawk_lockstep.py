@@ -4,79 +4,39 @@ within COM_OF_LOSS_T + 0.1 s of simulation time, Land and auto-disarm, and bit-i
 
 from __future__ import annotations
 
-from contextlib import contextmanager
-
 from pymavlink.dialects.v20 import common as mavlink
 
-from tests.plant.mav_peer import software_pixhawk
+from tests.plant.pixhawk_steps import CUSTOM, LAND, arm_offboard, engage, lockstep_vehicle, set_streams, tick
 
 M = mavlink
-LAND = (4 << 16) | (6 << 24)
-CUSTOM = M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED
-
-
-@contextmanager
-def lockstep_vehicle(params=None, frozen_start=False, wait_s=0.5, seed=11, initial="ground", airframe="quadrotor"):
-    logs: list[str] = []
-    with software_pixhawk(airframe=airframe, seed=seed, initial=initial, log=logs.append, lockstep=True,
-                          params=params, frozen_start=frozen_start, lockstep_wait_s=wait_s) as (client, loop):
-        yield client, loop, logs
-
-
-def _streams(c, hz=200):
-    for mid in (M.MAVLINK_MSG_ID_ODOMETRY, M.MAVLINK_MSG_ID_ATTITUDE):
-        assert c.command(M.MAV_CMD_SET_MESSAGE_INTERVAL, mid, 1e6 / hz).result == M.MAV_RESULT_ACCEPTED
-
-
-def _engage(c):
-    """First actuator message (lockstep starts), then drop what the real-time prelude queued."""
-    c.actuators([0.0] * 4)
-    while c.recv(timeout_s=0.3) is not None:
-        pass
-
-
-def _tick(c, controls, stamp_us=0):
-    """Send one actuator message, return the ODOMETRY that follows the period it bought."""
-    c.actuators(controls, t_us=stamp_us)
-    return c.recv("ODOMETRY", 10.0)
-
-
-def _arm_offboard(c, hz=200):
-    """State streams at ``hz``, lockstep engaged, a few idle periods, armed and in OFFBOARD."""
-    _streams(c, hz)
-    _engage(c)
-    for _ in range(5):
-        _tick(c, [0.0] * 4)
-    assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
-    assert c.command(M.MAV_CMD_DO_SET_MODE, CUSTOM, 6, 0).result == M.MAV_RESULT_ACCEPTED
 
 
 def test_each_actuator_message_advances_one_period_and_a_fresh_state_follows():
     with lockstep_vehicle() as (c, loop, logs):
-        _streams(c, 200)
-        _engage(c)
-        od = _tick(c, [0.0] * 4)
+        set_streams(c, 200)
+        engage(c)
+        od = tick(c, [0.0] * 4)
         t = [od.time_usec]
         for _ in range(40):
-            t.append(_tick(c, [0.0] * 4).time_usec)
+            t.append(tick(c, [0.0] * 4).time_usec)
         assert all(b - a == 5000 for a, b in zip(t, t[1:])), "5 ms (SIM_LOCKSTEP_DT) per message"
         # a 100 Hz controller: SIM_LOCKSTEP_DT = 10 ms per message
         c.send(M.MAVLink_param_set_message(1, 1, b"SIM_LOCKSTEP_DT", 10.0, M.MAV_PARAM_TYPE_REAL32))
         assert c.recv("PARAM_VALUE", 5.0, cond=lambda m: m.param_id == "SIM_LOCKSTEP_DT").param_value == 10.0
-        t2 = [_tick(c, [0.0] * 4, 1234).time_usec for _ in range(12)]  # a repeated stamp: the parameter
+        t2 = [tick(c, [0.0] * 4, 1234).time_usec for _ in range(12)]  # a repeated stamp: the parameter
         assert all(b - a == 10_000 for a, b in zip(t2[1:], t2[2:]))
         # stamps from a control clock 20 ms apart (a 50 Hz controller): the period follows them
         c.send(M.MAVLink_param_set_message(1, 1, b"SIM_LOCKSTEP_DT", 5.0, M.MAV_PARAM_TYPE_REAL32))
         c.recv("PARAM_VALUE", 5.0, cond=lambda m: m.param_id == "SIM_LOCKSTEP_DT")
-        t3 = [_tick(c, [0.0] * 4, 2_000_000 + 20_000 * k).time_usec for k in range(12)]
+        t3 = [tick(c, [0.0] * 4, 2_000_000 + 20_000 * k).time_usec for k in range(12)]
         assert all(b - a == 20_000 for a, b in zip(t3[1:], t3[2:]))
         assert loop.engaged and any("lockstep: engaged" in line for line in logs)
 
 
 def test_offboard_loss_in_lockstep_falls_back_to_real_time_and_fails_safe_within_the_timeout():
     with lockstep_vehicle(params={"MPC_LAND_SPEED": 1.5}) as (c, loop, logs):
-        _arm_offboard(c, 250)
-        z0 = _tick(c, [0.0] * 4).z
+        arm_offboard(c, 250)
+        z0 = tick(c, [0.0] * 4).z
         for _ in range(300):  # 1.5 s of simulation at 50 % throttle (hover is ~42 %), answering every state
             c.actuators([0.5] * 4)
             att = c.recv("ATTITUDE", 10.0)  # sent at the period's end, just before its ODOMETRY
@@ -109,7 +69,7 @@ def test_offboard_loss_in_lockstep_falls_back_to_real_time_and_fails_safe_within
         assert c.recv("PARAM_VALUE", 5.0, cond=lambda m: m.param_id == "MAV_FWDEXTSP") is not None
         alt = []
         for k in range(4000):
-            od = _tick(c, [0.0] * 4)
+            od = tick(c, [0.0] * 4)
             alt.append(-od.z)
             if not loop.px.armed:
                 break
@@ -122,13 +82,13 @@ def _scripted_run():
     """A fixed message sequence against a frozen-start lockstep vehicle; returns the states seen."""
     out = []
     with lockstep_vehicle(frozen_start=True, wait_s=10.0, seed=5) as (c, loop, logs):
-        _streams(c, 200)
+        set_streams(c, 200)
         assert c.command(M.MAV_CMD_COMPONENT_ARM_DISARM, 1).result == M.MAV_RESULT_ACCEPTED
-        _engage(c)
+        engage(c)
         assert c.command(M.MAV_CMD_DO_SET_MODE, CUSTOM, 6, 0).result == M.MAV_RESULT_ACCEPTED
         for k in range(200):
             u = 0.9 if k < 120 else 0.3
-            od = _tick(c, [u, u, u * 0.98, u], 0)
+            od = tick(c, [u, u, u * 0.98, u], 0)
             out.append((od.time_usec, od.x, od.y, od.z, tuple(od.q), od.vx, od.vy, od.vz, od.rollspeed))
         assert loop.fallbacks == 0
     return out
@@ -148,11 +108,11 @@ def test_a_hanging_fixed_wing_is_held_until_offboard_and_let_go_after_0_2_s():
     with lockstep_vehicle(airframe="agile_fixed_wing", initial="air:30:0", frozen_start=True,
                           params={"EST_ERR_EN": 0}) as (c, loop, logs):
         assert loop.plant.hanging and loop.plant.held
-        _streams(c, 200)
-        _engage(c)
-        first = _tick(c, [1.0, 1.0, 1.0, 1.0])
+        set_streams(c, 200)
+        engage(c)
+        first = tick(c, [1.0, 1.0, 1.0, 1.0])
         for _ in range(100):  # 0.5 s in Hold, the setpoints ignored (not OFFBOARD): still hanging, still
-            od = _tick(c, [1.0, 1.0, 1.0, 1.0])
+            od = tick(c, [1.0, 1.0, 1.0, 1.0])
         assert (od.x, od.y, od.z, od.vx, od.vy, od.vz) == (first.x, first.y, first.z, 0.0, 0.0, 0.0)
         dot = abs(sum(a * b for a, b in zip(od.q, first.q)))  # the same attitude (q or -q)
         assert dot > 1.0 - 1e-6 and abs(abs(od.q[0]) - abs(od.q[2])) < 1e-5  # pitch 90 deg: q = ±(c, 0, c, 0)
@@ -161,7 +121,7 @@ def test_a_hanging_fixed_wing_is_held_until_offboard_and_let_go_after_0_2_s():
         t_offboard = od.time_usec
         z = []
         for _ in range(80):  # motor off, surfaces neutral: it stays put until it is let go, then falls
-            od = _tick(c, [0.0, 0.0, 0.0, 0.0])
+            od = tick(c, [0.0, 0.0, 0.0, 0.0])
             z.append((od.time_usec - t_offboard, od.z))
         held = [dz for t, dz in z if t <= 190_000]
         falling = [dz for t, dz in z if t >= 300_000]
