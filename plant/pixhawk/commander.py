@@ -9,9 +9,10 @@ failsafe's.
 Offboard rules: selecting OFFBOARD, or arming in it, is refused (TEMPORARILY_REJECTED) unless an offboard signal
 (:meth:`Commander.offboard_signal`: a setpoint arrived) is younger than COM_OF_LOSS_T. In OFFBOARD and armed, a
 gap longer than COM_OF_LOSS_T (simulation time, checked every :meth:`Commander.tick`) is an offboard loss: the
-failsafe flies the mode of COM_OBL_ACT (there is no RC) while OFFBOARD stays selected — 0 Land (default), 1 Hold,
-2 Return (Hold here), 3 Terminate (outputs off, disarmed, cannot re-arm), 4 Lockdown (outputs off, still armed),
--1 Disabled (the last setpoint stays). When the signal comes back the vehicle flies OFFBOARD again (not after
+failsafe flies the action of COM_OBL_ACT (there is no RC) while OFFBOARD stays selected — 0 Land (default), 1
+Hold, 2 Return (Hold here), 3 Terminate (outputs off, disarmed, cannot re-arm), 4 Lockdown (outputs off, still
+armed), -1 Disabled (the last setpoint stays); which parameter says what is :func:`loss_action_v1_13`, given to
+the commander as ``loss_action`` (a later PX4 reads another parameter, with other values). When the signal comes back the vehicle flies OFFBOARD again (not after
 Terminate); selecting another mode ends it. Auto-disarm (COM_DISARM_LAND, COM_DISARM_PRFLT), in every mode:
 landed for COM_DISARM_LAND s after having taken off, or not taken off COM_DISARM_PRFLT s after arming.
 
@@ -62,24 +63,34 @@ class StatusChanged:
 
 @dataclass(frozen=True, slots=True)
 class OffboardLost:
-    """The offboard-loss failsafe began after ``gap_s`` of simulation time without a signal; ``action``: COM_OBL_ACT."""
+    """The offboard-loss failsafe began after ``gap_s`` of simulation time without a signal; ``action``: what it
+    does (:data:`LOSS_ACTIONS`)."""
 
     gap_s: float
-    action: int
+    action: str
 
 
-_OBL_NAMES = {OBL_HOLD: "Hold", OBL_RETURN: "Hold", OBL_TERMINATE: "Terminate", OBL_LOCKDOWN: "Lockdown"}
+LOSS_ACTIONS = ("Land", "Hold", "Terminate", "Lockdown")  # what an offboard-loss failsafe can do here
+_V1_13 = {OBL_DISABLED: None, OBL_HOLD: "Hold", OBL_RETURN: "Hold", OBL_TERMINATE: "Terminate",
+          OBL_LOCKDOWN: "Lockdown"}
+
+
+def loss_action_v1_13(params) -> str | None:
+    """PX4 v1.13 without RC: COM_OBL_ACT -1 Disabled (None), 0 Land, 1 Hold, 2 Return (Hold: no return-to-launch
+    is flown here; PX4's own fallback order Return -> Hold -> Land), 3 Terminate, 4 Lockdown."""
+    return _V1_13.get(params.get_int("COM_OBL_ACT"), "Land")
 
 
 class Commander:
     """Arming, the selected and flown modes, the offboard-loss failsafe, termination and auto-disarm.
 
-    ``params``: the parameter store (COM_OF_LOSS_T, COM_OBL_ACT, COM_DISARM_LAND, COM_DISARM_PRFLT, read when
-    needed); ``preflight_ok()``: whether arming is possible (an estimate exists); ``in_air``: an air start, armed
-    in Hold and not landed."""
+    ``params``: the parameter store (COM_OF_LOSS_T, COM_DISARM_LAND, COM_DISARM_PRFLT, read when needed);
+    ``preflight_ok()``: whether arming is possible (an estimate exists); ``loss_action(params)``: the offboard-loss
+    action now (one of :data:`LOSS_ACTIONS`, None: disabled); ``in_air``: an air start, armed in Hold and not
+    landed."""
 
-    def __init__(self, params, *, preflight_ok, in_air: bool = False):
-        self._params, self._preflight_ok = params, preflight_ok
+    def __init__(self, params, *, preflight_ok, loss_action=loss_action_v1_13, in_air: bool = False):
+        self._params, self._preflight_ok, self._loss_action = params, preflight_ok, loss_action
         self._armed = in_air
         self._mode = "HOLD" if in_air else "MANUAL"
         self._offboard_selected = False
@@ -108,12 +119,12 @@ class Commander:
 
     @property
     def failsafe(self) -> bool:
-        """An offboard loss flies the mode (COM_OBL_ACT) while OFFBOARD stays selected."""
+        """An offboard loss flies the failsafe's action while OFFBOARD stays selected."""
         return self._failsafe
 
     @property
     def lockdown(self) -> bool:
-        """COM_OBL_ACT 4: outputs off, still armed."""
+        """The Lockdown failsafe: outputs off, still armed."""
         return self._lockdown
 
     @property
@@ -150,7 +161,7 @@ class Commander:
             self._emit(Text(*refusal))
             return Result.TEMPORARILY_REJECTED
         self._failsafe = self._lockdown = False
-        self._set_armed(True, now_us, "command", nav_entry=self._mode == "HOLD")
+        self._arm(now_us, nav_entry=self._mode == "HOLD")
         return Result.ACCEPTED
 
     def _arming_refusal(self, now_us: int) -> tuple[str, str] | None:
@@ -171,7 +182,7 @@ class Commander:
         if not self._landed and not force:
             self._emit(Text("Disarming denied: not landed", "warning"))
             return Result.TEMPORARILY_REJECTED
-        self._set_armed(False, 0, "command")
+        self._disarm("command")
         return Result.ACCEPTED
 
     def select_mode(self, name: str, now_us: int) -> Result:
@@ -193,7 +204,7 @@ class Commander:
         """Flight termination: outputs off and disarmed, for good."""
         self._terminated = True
         self._emit(Text("Flight termination", "critical"))
-        self._set_armed(False, 0, "termination")
+        self._disarm("termination")
         return Result.ACCEPTED
 
     # ------------------------------------------------------ periodic checks
@@ -203,8 +214,10 @@ class Commander:
             return
         if not self._failsafe:
             gap = (now_us - self._signal_us) * 1e-6 if self._signal_us is not None else float("inf")
-            if gap > self._params["COM_OF_LOSS_T"] and self._params.get_int("COM_OBL_ACT") != OBL_DISABLED:
-                self._offboard_lost(gap)
+            if gap > self._params["COM_OF_LOSS_T"]:
+                action = self._loss_action(self._params)
+                if action is not None:
+                    self._offboard_lost(gap, action)
         elif self.offboard_stream_ok(now_us):  # setpoints again: OFFBOARD is still the selected mode (PX4)
             self._failsafe = self._lockdown = False
             self._emit(Text("Failsafe mode deactivated"))
@@ -227,29 +240,27 @@ class Commander:
                 self._landed_since_us = now_us
             if now_us - self._landed_since_us >= delay * 1e6:
                 self._emit(Text("Landing detected"))
-                self._set_armed(False, now_us, "auto disarm on land")
+                self._disarm("auto disarm on land")
             return
         delay = self._params["COM_DISARM_PRFLT"]
         if delay > 0 and now_us - self._armed_at_us >= delay * 1e6:
             self._emit(Text(f"No takeoff within {delay:g} s of arming"))
-            self._set_armed(False, now_us, "auto preflight disarming")
+            self._disarm("auto preflight disarming")
 
     # ------------------------------------------------------------ internals
-    def _offboard_lost(self, gap_s: float) -> None:
-        act = self._params.get_int("COM_OBL_ACT")
-        self._emit(OffboardLost(gap_s, act))
+    def _offboard_lost(self, gap_s: float, action: str) -> None:
+        self._emit(OffboardLost(gap_s, action))
         self._failsafe = True
-        what = _OBL_NAMES.get(act, "Land")
-        self._emit(Text(f"Failsafe: no offboard (gap {gap_s:.3f}s), {what}", "critical"))
-        if act == OBL_TERMINATE:
+        self._emit(Text(f"Failsafe: no offboard (gap {gap_s:.3f}s), {action}", "critical"))
+        if action == "Terminate":
             self._terminated = True
             self._fly("HOLD")
-            self._set_armed(False, 0, "flight termination")
-        elif act == OBL_LOCKDOWN:
+            self._disarm("flight termination")
+        elif action == "Lockdown":
             self._lockdown = True
             self._emit(StatusChanged())
         else:
-            self._fly("HOLD" if what == "Hold" else "LAND")
+            self._fly("HOLD" if action == "Hold" else "LAND")
 
     def _fly(self, name: str) -> None:
         """The flown mode (PX4's nav state)."""
@@ -257,13 +268,16 @@ class Commander:
             self._mode = name
             self._emit(StatusChanged(nav_entry=name in NAV_MODES))
 
-    def _set_armed(self, armed: bool, now_us: int, reason: str, nav_entry: bool = False) -> None:
-        if armed == self._armed:
-            return
-        self._armed = armed
-        if armed:
-            self._taken_off, self._armed_at_us, self._landed_since_us = False, now_us, None
-        else:
-            self._failsafe = self._lockdown = False
-        self._emit(Text(("Armed" if armed else "Disarmed") + (f" by {reason}" if reason else "")))
+    def _arm(self, now_us: int, nav_entry: bool) -> None:
+        self._armed = True
+        self._taken_off, self._armed_at_us, self._landed_since_us = False, now_us, None
+        self._emit(Text("Armed by command"))
         self._emit(StatusChanged(nav_entry=nav_entry))
+
+    def _disarm(self, reason: str) -> None:
+        if not self._armed:
+            return
+        self._armed = False
+        self._failsafe = self._lockdown = False
+        self._emit(Text(f"Disarmed by {reason}"))
+        self._emit(StatusChanged())

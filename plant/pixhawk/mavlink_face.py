@@ -47,7 +47,7 @@ class MavlinkFace:
         self._commands = CommandHandler(commander=commander, telemetry=self.telemetry, estimator=estimator,
                                         clock=flight, announce=self.statustext, stats=stats, system_id=system_id,
                                         component_id=self.compid)
-        self._params = ParamProtocol(params, announce=self.statustext, stats=stats)
+        self._param_protocol = ParamProtocol(params, announce=self.statustext, stats=stats)
         self._actuators = ActuatorIntake(commander=commander, flight=flight, params=params,
                                          output_names=output_names, announce=self.statustext, stats=stats)
         commander.subscribe(self.on_commander)
@@ -128,11 +128,11 @@ class MavlinkFace:
         elif mid == _COMMAND_INT:
             self._commands.command_int(msg, link)
         elif mid == M.MAVLINK_MSG_ID_PARAM_REQUEST_LIST:
-            self._params.send_list(link)
+            self._param_protocol.send_list(link)
         elif mid == M.MAVLINK_MSG_ID_PARAM_REQUEST_READ:
-            self._params.read(msg, link)
+            self._param_protocol.read(msg, link)
         elif mid == M.MAVLINK_MSG_ID_PARAM_SET:
-            self._params.set(msg, link)
+            self._param_protocol.set(msg, link)
         elif mid == M.MAVLINK_MSG_ID_SET_MODE:
             self._commands.set_mode_message(msg)
         elif mid == M.MAVLINK_MSG_ID_TIMESYNC:

@@ -67,7 +67,8 @@ def test_each_offboard_loss_action(act, mode, armed, lockdown, terminated):
     ev.clear()
     c.tick(S + 5000)
     lost = [e for e in ev if type(e) is OffboardLost]
-    assert lost == [OffboardLost(pytest.approx(1.005), act)] and ev[0] == lost[0]  # counted before announced
+    what = ("Land", "Hold", "Hold", "Terminate", "Lockdown")[act]
+    assert lost == [OffboardLost(pytest.approx(1.005), what)] and ev[0] == lost[0]  # counted before announced
     assert texts(ev)[0].startswith("Failsafe: no offboard (gap 1.005s)")
     assert (c.mode, c.armed, c.lockdown, c.terminated, c.offboard_selected) == (mode, armed, lockdown, terminated, True)
     assert c.outputs_off == (act in (3, 4))
@@ -120,3 +121,15 @@ def test_events_of_a_mode_change_and_of_no_change():
     ev.clear()
     c.terminate()
     assert ev == [Text("Flight termination", "critical"), Text("Disarmed by termination"), StatusChanged()]
+
+
+def test_the_loss_action_comes_from_the_rule_the_commander_is_given():
+    """Another PX4 reads another parameter for it (v1.16: COM_OBL_RC_ACT): the rule is the commander's input."""
+    c = Commander(ParamStore({"COM_OBL_ACT": 0}), preflight_ok=lambda: True, loss_action=lambda p: "Hold")
+    offboard(c, 0)
+    c.tick(2 * S)
+    assert c.failsafe and c.mode == "HOLD"
+    c = Commander(ParamStore(), preflight_ok=lambda: True, loss_action=lambda p: None)
+    offboard(c, 0)
+    c.tick(2 * S)
+    assert not c.failsafe and c.mode == "OFFBOARD"
