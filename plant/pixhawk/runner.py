@@ -187,19 +187,19 @@ class PixhawkLoop:
         while not should_stop():
             if end_us is not None and self.plant.time_us >= end_us:
                 break
+            if self.engaged and self.budget > 0:  # the granted period, one physics step per turn
+                self.step()
+                self.budget -= 1
+                if self.budget == 0:
+                    self.lockstep_periods += 1
+                    face.service_streams()
+                continue
             wall = time.monotonic()
             if status is not None and wall >= next_status:
                 next_status = wall + status_every_s
                 status(self)
             face.keep_alive(wall)
             if self.engaged:
-                if self.budget > 0:  # the granted period, one physics step per turn (stop stays responsive)
-                    self.step()
-                    self.budget -= 1
-                    if self.budget == 0:
-                        self.lockstep_periods += 1
-                        face.service_streams()
-                    continue
                 self._await_grant()
                 continue
             if self.frozen_start and not self._ever_engaged:
