@@ -8,7 +8,7 @@ airframes/jsbsim/tools/ for the generated fixed-wing file) — never from ``airf
 
 ====================================  =========================================================
 ``pixhawk/mav-type``                  MAV_TYPE in its HEARTBEAT (2 quadrotor, 1 fixed wing, ...)
-multicopter (Hold/Land: pixhawk_nav)
+multicopter (Hold/Land: plant.pixhawk.nav)
 ``pixhawk/mass-kg``                   mass the controller is tuned for
 ``pixhawk/ixx-kgm2`` … ``izz-kgm2``   principal inertia
 ``pixhawk/kt-N_rpm2``, ``kq-Nm_rpm2`` rotor thrust and torque coefficients (T = k_t rpm²)

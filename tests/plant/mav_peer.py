@@ -194,7 +194,7 @@ def run_in_thread(loop, **run_kwargs):
 @contextmanager
 def software_pixhawk(*, airframe: str = "quadrotor", seed: int = 7, initial: str = "ground", log=None,
                      **build_kwargs):
-    """``(client, loop)``: the software Pixhawk (plant.pixhawk_runner) on a real JSBSim plant, its offboard link
+    """``(client, loop)``: the software Pixhawk (plant.pixhawk.runner) on a real JSBSim plant, its offboard link
     sending to a new :class:`MavClient` over loopback UDP, running in a thread; ``build_kwargs`` go to
     ``build_software_pixhawk`` (lockstep, params, pipeline, …)."""
     from plant.physics.model import Plant, PlantConfig
