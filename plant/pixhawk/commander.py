@@ -13,8 +13,9 @@ failsafe flies the action of COM_OBL_ACT (there is no RC) while OFFBOARD stays s
 Hold, 2 Return (Hold here), 3 Terminate (outputs off, disarmed, cannot re-arm), 4 Lockdown (outputs off, still
 armed), -1 Disabled (the last setpoint stays); which parameter says what is :func:`loss_action_v1_13`, given to
 the commander as ``loss_action`` (a later PX4 reads another parameter, with other values). When the signal comes
-back the vehicle flies OFFBOARD again (not after Terminate); selecting another mode ends it. Auto-disarm (COM_DISARM_LAND, COM_DISARM_PRFLT), in every mode:
-landed for COM_DISARM_LAND s after having taken off, or not taken off COM_DISARM_PRFLT s after arming.
+back the vehicle flies OFFBOARD again (not after Terminate); selecting another mode ends it. Auto-disarm
+(COM_DISARM_LAND, COM_DISARM_PRFLT), in every mode: landed for COM_DISARM_LAND s after having taken off, or not
+taken off COM_DISARM_PRFLT s after arming.
 
 The commander owns this state and nothing else. Its inputs are method calls with the simulation time; its
 answers are :class:`Result` values (PX4's vehicle_command_ack results, equal to MAV_RESULT's) and events for the
