@@ -9,7 +9,7 @@ part             module                                      owns
 ``commander``    :mod:`plant.pixhawk.commander`              arming, selected/flown mode, offboard-loss
                                                              failsafe, termination/lockdown, auto-disarm
 ``flight``       :mod:`plant.pixhawk.flight`                 the clock, the offboard setpoint, the outputs; it
-                 (+ :mod:`~plant.pixhawk.land_detector`,      runs the land detector and the Hold/Land
+                 (+ :mod:`~plant.pixhawk.land_detector`,     runs the land detector and the Hold/Land
                  :mod:`~plant.pixhawk.nav`)                  controllers each tick
 ``hil``          :mod:`plant.pixhawk.hil_peer`               the HIL link to the plant's bridge and the raw
                                                              sensors it brought
