@@ -16,34 +16,31 @@ The actuator models (Bulka & Nahon Eq. 58 with the Eq. 64-66 torque signs for th
 slipstream-driven surfaces behind Eq. 60/67 for the fixed-wing) live in the JSBSim system files;
 see airframes/jsbsim/README.md for the models, their sources, trims and control power.
 
-PlantConfig: ``airframe`` quadrotor | agile_fixed_wing; ``physics_hz`` (50..20000, JSBSim dt);
-``seed`` (one numpy SeedSequence -> sensors, gusts, JSBSim's turbulence seed); ``sets`` mismatch
-and sensor knobs (plant/physics/params.py); ``wind`` spec (plant/physics/wind.py); ``initial`` "ground" (settled
-on the contacts for 0.6 s before t = 0) or "air:ALT_M:SPEED_M_S" (ALT above home, flying north;
-the fixed-wing starts in its level trim at SPEED, or hanging nose-up on its propeller when SPEED
-< 3 m/s; ``plant.trim`` holds the trim); home point; ``sensor_noise``; ``model_root``.
+PlantConfig and Truth: plant/physics/records.py; the initial condition: plant/physics/initial.py.
 
 Beyond the core interface: ``pop_sensors()`` (bits/GPS accumulated since the previous call, for
 readers that skip steps), ``latest_gps``/``gps_count``, ``actuator_state()`` (rpm, deg),
 ``trim``, ``hanging`` (an air start hanging on the propeller), ``hold(on)``/``held`` (JSBSim's hold-down),
-``step_index``, ``fdm`` (the FGFDMExec), ``info`` (validated model), ``close()``.
+``gusts_fired``, ``sensor_config``, ``step_index``, ``fdm`` (the FGFDMExec), ``info`` (validated model), ``close()``.
 """
 
 from __future__ import annotations
 
 import math
 import tempfile
-from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Mapping, Sequence
+from typing import Sequence
 
 import numpy as np
 
 from plant import geo
+from plant.physics import initial as ic
+from plant.physics.initial import FT, parse_initial
+from plant.physics.jsbsim_io import RawReader, load_fdm, patched_model_root
 from plant.physics.model_check import ModelInfo, PlantModelError, validate_model
 from plant.physics.params import MASS_BALANCE_KNOBS, PlantConfigError, apply_property_knobs, split_sets
+from plant.physics.records import PlantConfig, Truth
 from unicontrol_data import jsbsim_dir
-from plant.physics.jsbsim_io import FT, RawReader, load_fdm, parse_initial, patched_model_root
 from plant.rotations import euler_to_q
 from plant.sensors.models import GpsFix, SensorConfig, SensorModel, SensorSample
 from plant.physics.wind import WindDriver, WindSpecError, parse_wind
@@ -54,36 +51,6 @@ __all__ = ["Plant", "PlantConfig", "Truth", "PlantModelError", "PlantConfigError
 MODEL_ROOT = jsbsim_dir()  # the bundled models (unicontrol_data: the repository's airframes/jsbsim/)
 AIRFRAMES = ("quadrotor", "agile_fixed_wing")
 SETTLE_S = 0.6          # ground start: seconds of settling on the contacts before t = 0
-
-
-@dataclass(frozen=True)
-class PlantConfig:
-    airframe: str = "quadrotor"
-    physics_hz: float = 1000.0
-    seed: int = 0
-    sets: Mapping[str, float] = field(default_factory=dict)
-    wind: str = "none"
-    initial: str = "ground"          # "ground" | "air:ALT_M[:SPEED_M_S]" (ALT above home)
-    home_lat_deg: float = geo.DEFAULT_HOME[0]
-    home_lon_deg: float = geo.DEFAULT_HOME[1]
-    home_alt_m: float = geo.DEFAULT_HOME[2]
-    sensor_noise: bool = True
-    model_root: str | None = None     # JSBSim root dir; default airframes/jsbsim
-
-
-@dataclass(frozen=True, slots=True)
-class Truth:
-    time_us: int
-    pos_ned_m: tuple[float, float, float]
-    vel_ned_m_s: tuple[float, float, float]
-    q_nb: tuple[float, float, float, float]
-    omega_b_rad_s: tuple[float, float, float]
-    accel_b_m_s2: tuple[float, float, float]
-    lat_deg: float
-    lon_deg: float
-    alt_msl_m: float
-    airspeed_m_s: float
-    on_ground: bool
 
 
 class Plant:
@@ -149,37 +116,19 @@ class Plant:
 
     def _set_ic(self) -> None:
         cfg, fdm = self.cfg, self._fdm
-        fdm["ic/lat-geod-deg"] = cfg.home_lat_deg
-        fdm["ic/long-gc-deg"] = cfg.home_lon_deg
-        fdm["ic/terrain-elevation-ft"] = cfg.home_alt_m / FT
-        for p in ("ic/phi-rad", "ic/psi-true-rad", "ic/p-rad_sec", "ic/q-rad_sec", "ic/r-rad_sec",
-                  "ic/u-fps", "ic/v-fps", "ic/w-fps"):
-            fdm[p] = 0.0
+        ic.set_home(fdm, cfg.home_lat_deg, cfg.home_lon_deg, cfg.home_alt_m)
         self.hanging = False  # a fixed-wing air start below its trim speed hangs nose-up on its propeller
         fdm["forces/hold-down"] = 0.0  # (a restart lets go: the loop that holds a hang holds it again)
-        if getattr(self, "_raw", None) is not None:
-            self._raw.hold_specific_force(False)
+        self._raw.hold_specific_force(False)
         if self._init_kind == "ground":
-            th = math.radians(self.info.defaults.get("params/ground-pitch-deg", 0.0))
-            depth = max(-x * math.sin(th) + z * math.cos(th) for x, _y, z in self.info.contacts_body_m)
-            fdm["ic/theta-rad"] = th
-            fdm["ic/h-agl-ft"] = (depth + 0.0005) / FT
+            ic.set_on_ground(fdm, self.info)
         else:
             fdm["ic/h-agl-ft"] = self._init_alt / FT
-            th, a, b, v = 0.0, 0.0, 0.0, self._init_speed
             if cfg.airframe == "agile_fixed_wing":
                 from plant.physics.trim import initial_trim
-                self.trim = initial_trim(self, v)
-                if self.trim is not None:
-                    th = a = self.trim.alpha_rad
-                    b = self.trim.beta_rad
-                else:
-                    th, v = math.pi / 2 - 1e-6, 0.0  # hang nose-up on the propeller
-                    self.hanging = True
-            fdm["ic/theta-rad"] = th
-            fdm["ic/u-fps"] = v * math.cos(a) * math.cos(b) / FT
-            fdm["ic/v-fps"] = v * math.sin(b) / FT
-            fdm["ic/w-fps"] = v * math.sin(a) * math.cos(b) / FT
+                self.trim = initial_trim(self, self._init_speed, self._init_alt)
+                self.hanging = self.trim is None
+            ic.set_flight(fdm, self._init_speed, self.trim, self.hanging)
         if not fdm.run_ic():
             raise PlantModelError(self.info.aircraft_file, "JSBSim run_ic failed")
 
@@ -188,6 +137,11 @@ class Plant:
     def fdm(self):
         """The JSBSim FGFDMExec (for tests, trim and diagnostics)."""
         return self._fdm
+
+    @property
+    def sensor_config(self) -> SensorConfig:
+        """The sensor models' configuration (noise densities, rates, delays: plant/sensors/models.py)."""
+        return self._sensor_cfg
 
     @property
     def time_us(self) -> int:
@@ -211,11 +165,12 @@ class Plant:
         self._raw.hold_specific_force(on)
         self._truth_k = self._sample_k = -1  # what was read before no longer holds
 
-    def set_actuators(self, controls: Sequence[float], armed: bool) -> None:
+    def set_actuators(self, controls: Sequence[float], armed: bool, prime: bool = False) -> None:
         """controls[i] -> output i: motors [0, 1] (0 idle .. 1 max speed), servos [-1, 1].
         NaN/inf -> 0, out of range -> clamped; both counted in ``bad_actuator_values``.
-        Disarmed: motors stopped, servos 0. Before the first step of an air start, the motor
-        and servo states start at the commanded values."""
+        Disarmed: motors stopped, servos 0. Before the first step of an air start, and with ``prime`` (trim:
+        the accelerations at these actuator positions), the motor and servo states start at the commanded
+        values instead of slewing to them."""
         bad = 0
         n_in = len(controls)
         for i, motor in enumerate(self._motor):
@@ -234,7 +189,7 @@ class Plant:
             self._ctl[i](v if (armed or motor) else 0.0)
         self._armed_node(1.0 if armed else 0.0)
         self.bad_actuator_values += bad
-        if not self._primed:
+        if prime or not self._primed:
             self._prime_states()
 
     def _prime_states(self) -> None:
@@ -278,13 +233,9 @@ class Plant:
     def _make_truth(self) -> Truth:
         r = self._raw
         lat, lon, alt, vn, ve, vd = r.gps_state()
-        a = r._a
-        w = r._w
-        gx, gy, gz = (f() for f in r._gear)
         return Truth(self.time_us, self._frame.ned_from_geodetic(lat, lon, alt), (vn, ve, vd),
-                     euler_to_q(*r.euler()), (w[0](), w[1](), w[2]()),
-                     (a[0]() * FT, a[1]() * FT, a[2]() * FT), lat, lon, alt, r._vt() * FT,
-                     (gx * gx + gy * gy + gz * gz) > 1e-12)
+                     euler_to_q(*r.euler()), r.omega_b_rad_s(), r.accel_b_m_s2(), lat, lon, alt, r.airspeed_m_s(),
+                     r.on_ground())
 
     def hil_state(self) -> tuple:
         """What HIL_STATE_QUATERNION carries, straight from JSBSim (no :class:`Truth` object, no local
@@ -292,9 +243,8 @@ class Plant:
         airspeed_m_s)``, the same values as :attr:`truth`'s fields."""
         r = self._raw
         lat, lon, alt, vn, ve, vd = r.gps_state()
-        a, w = r._a, r._w
-        return (euler_to_q(*r.euler()), (w[0](), w[1](), w[2]()), lat, lon, alt, (vn, ve, vd),
-                (a[0]() * FT, a[1]() * FT, a[2]() * FT), r._vt() * FT)
+        return (euler_to_q(*r.euler()), r.omega_b_rad_s(), lat, lon, alt, (vn, ve, vd), r.accel_b_m_s2(),
+                r.airspeed_m_s())
 
     @property
     def sensors(self) -> SensorSample:
@@ -310,6 +260,11 @@ class Plant:
         s = self._sens.sample(self._k, self.time_us, since_k=self._last_pop)
         self._last_pop = self._k
         return s
+
+    @property
+    def gusts_fired(self) -> int:
+        """Discrete gusts fired so far (a ``gust`` wind spec)."""
+        return self._wind.gusts_fired
 
     @property
     def latest_gps(self) -> GpsFix | None:
