@@ -12,7 +12,7 @@ import ast
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("unicontrol_offboard", "plant", "mavcodec", "mavio", "px4dds")  # the missing ones are skipped
+PACKAGES = ("unicontrol_offboard", "plant", "mavcodec", "mavio", "px4dds", "simspec", "unicontrol_data")  # the missing ones are skipped
 
 # Library APIs whose public names begin with an underscore. Keep this very short.
 LIBRARY_API = {
@@ -29,16 +29,6 @@ TEMPORARY_REACH_INS = {
     # mavio/ move (the byte layer): pymavlink has public get_msgbuf() / get_header()
     ("unicontrol_offboard/link/framing.py", "msg._msgbuf"),
     ("mavcodec/__init__.py", "proto._header"),
-    # plant in rooms
-    ("plant/physics/model.py", "r._a"),
-    ("plant/physics/model.py", "r._w"),
-    ("plant/physics/model.py", "r._gear"),
-    ("plant/physics/model.py", "r._vt"),
-    ("plant/physics/trim.py", "plant._primed"),
-    ("plant/physics/trim.py", "plant._init_alt"),
-    ("plant/pixhawk/commands.py", "px._nav_reset_pending"),
-    ("plant/pixhawk/commands.py", "streams._BUILDERS"),
-    ("plant/pixhawk/vehicle.py", "streams._BUILDERS"),
     # commands
     ("unicontrol_offboard/cli/sweep.py", "from .fly import _parse_sets"),
 }
