@@ -3,8 +3,7 @@ VehicleControlMode → the vehicle view, and the stream check of request_streams
 
 PX4 streams ``vehicle_odometry`` on its own (dds_topics.yaml ``rate_limit: 100.`` — at most 100 Hz, EKF2's
 rate): there is nothing to ask for over DDS, so ``request_streams`` measures what arrives, on the vehicle's
-clock, and refuses less than ``min_fraction`` of the rate asked for (default 45 %: a real PX4 answers a
-200 Hz request with 100 Hz, as over MAVLink). ``vehicle_status`` comes on change and at ~2 Hz; the view is
+clock, and refuses less than ``min_fraction`` (45 %) of the rate asked for, capped at that 100 Hz. ``vehicle_status`` comes on change and at ~2 Hz; the view is
 updated from it before the next state is handed out (obligation 8: each take reads every reader).
 """
 
@@ -15,6 +14,8 @@ import time
 from ..errors import StreamError
 from ..interface import StateEvent
 from .vehicle import OdometryReader
+
+BRIDGE_ODOMETRY_HZ = 100.0  # dds_topics.yaml: /fmu/out/vehicle_odometry rate_limit 100
 
 
 class DdsTelemetry:
@@ -104,8 +105,8 @@ class DdsTelemetry:
         span = (stamps[-1] - stamps[0]) * 1e-6 if n > 1 else 0.0
         hz = (n - 1) / span if span > 0.0 else n / check_s
         report["streams"]["VehicleOdometry"] = {"count": n, "rate_hz": hz, "wall_rate_hz": n / check_s}
-        if n < 3 or hz < min_fraction * rate_hz:
+        if n < 3 or hz < min_fraction * min(rate_hz, BRIDGE_ODOMETRY_HZ):
             raise StreamError(
                 f"{self._core.url.text}: VehicleOdometry {n} samples at {hz:.0f} Hz in {check_s:g} s, below "
-                f"{min_fraction:.0%} of {rate_hz:g} Hz (PX4 bridges it at up to 100 Hz: dds_topics.yaml)", report)
+                f"{min_fraction:.0%} of {min(rate_hz, BRIDGE_ODOMETRY_HZ):g} Hz (PX4 bridges it at up to 100 Hz: dds_topics.yaml)", report)
         return report
