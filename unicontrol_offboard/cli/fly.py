@@ -24,8 +24,12 @@ def add_parser(sub) -> None:
     p = sub.add_parser("fly", help="fly a mission (default: against the embedded software HIL)", description=__doc__,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("mission", help="mission name (missions/NAME.toml) or path to a .toml file")
-    p.add_argument("--connect", metavar="URL", help="fly a real vehicle: udp://:14540, udpin:HOST:PORT, udpout:HOST:PORT, "
-                   "tcp:HOST:PORT, serial:/dev/ttyACM0:921600 or /dev/ttyACM0:921600")
+    p.add_argument("--connect", metavar="URL", help="fly a real vehicle: PX4 <= v1.13 over MAVLink (udp://:14540, "
+                   "udpin:HOST:PORT, udpout:HOST:PORT, tcp:HOST:PORT, serial:/dev/ttyACM0:921600, /dev/ttyACM0:921600) "
+                   "or PX4 v1.15+ over uXRCE-DDS (dds://DOMAIN[/NAMESPACE][?px4=1.16&iface=eth0])")
+    p.add_argument("--output", choices=("actuators", "wrench"), default="actuators",
+                   help="with a dds:// URL: actuators (direct_actuator: ActuatorMotors/ActuatorServos, the default) or "
+                        "wrench (thrust_and_torque: our force and moment through PX4's own allocator, multicopters)")
     p.add_argument("--yes", action="store_true", help="with --connect: arm without asking")
     p.add_argument("--report", metavar="PATH", type=Path, help="also write the JSON report here")
     p.add_argument("--log-dir", metavar="DIR", type=Path, help="where the CSV log, .tlog, report and plots go "
@@ -57,11 +61,13 @@ def _parse_sets(items: list[str]) -> dict:
     return out
 
 
-def load_with_gains(name: str, gains: list[str], sil: bool = False):
+def load_with_gains(name: str, gains: list[str], sil: bool = False, connect: str | None = None):
     """The mission named on the command line, with its ``--gain`` overrides applied (UsageError if either is bad,
-    or, with ``sil``, if the embedded SIL has no plant model of the mission's airframe)."""
+    or, with ``sil``, if the embedded SIL has no plant model of the mission's airframe). More outputs than
+    SET_ACTUATOR_CONTROL_TARGET's 8 are refused for MAVLink only: over DDS (``connect`` a dds:// URL) they go to
+    ActuatorMotors (12) + ActuatorServos, checked when the link is made."""
     from . import UsageError
-    from ..link.actuators import N_CONTROLS
+    from ..link.factory import max_outputs
     from ..runner.sil import sil_airframes
 
     try:
@@ -72,10 +78,12 @@ def load_with_gains(name: str, gains: list[str], sil: bool = False):
         raise UsageError(str(exc)) from None
     except GainOverrideError as exc:
         raise UsageError(f"--gain {exc}") from None
-    if len(airframe.outputs) > N_CONTROLS:
+    n_max = max_outputs(connect)
+    if n_max is not None and len(airframe.outputs) > n_max:
         raise UsageError(f"{mission.path}: mission.airframe: the {airframe.name!r} has {len(airframe.outputs)} "
-                         f"outputs, but SET_ACTUATOR_CONTROL_TARGET carries {N_CONTROLS} (one control group; "
-                         "sending several groups is not supported)")
+                         f"outputs, but SET_ACTUATOR_CONTROL_TARGET carries {n_max} (one control group; "
+                         "sending several groups is not supported); PX4 v1.15+ over DDS takes it: "
+                         "--connect dds://DOMAIN")
     if sil and airframe.name not in sil_airframes():
         raise UsageError(f"{mission.path}: mission.airframe: the embedded SIL has no plant model of the "
                          f"{airframe.name!r} (it has: {', '.join(sil_airframes())}); fly it against a vehicle "
@@ -83,12 +91,34 @@ def load_with_gains(name: str, gains: list[str], sil: bool = False):
     return mission, airframe
 
 
+def _check_link_options(args: argparse.Namespace, airframe) -> None:
+    """A dds:// URL parses, and --output wrench only over DDS for an airframe PX4's allocator can fly."""
+    from . import UsageError
+    from ..link.errors import LinkUrlError
+    from ..link.factory import is_dds
+
+    if not is_dds(args.connect):
+        if args.output != "actuators":
+            raise UsageError("--output wrench: only with --connect dds://… (PX4 v1.15+ over uXRCE-DDS)")
+        return
+    from ..link.dds import OutputMap, OutputMapError, WrenchNormalisation, WrenchOutputError, parse_dds_url
+
+    try:
+        url = parse_dds_url(args.connect)
+        OutputMap.from_airframe(airframe, len(url.message_set.idl("actuator_servos")().control))
+        if args.output == "wrench":
+            WrenchNormalisation(airframe)
+    except (LinkUrlError, OutputMapError, WrenchOutputError) as exc:
+        raise UsageError(f"--connect {args.connect}: {exc}") from None
+
+
 def run(args: argparse.Namespace) -> int:
     from . import UsageError
     from ..runner.flight import Terminated
     from ..runner.session_flow import FlightSetup, execute
 
-    mission, airframe = load_with_gains(args.mission, args.gains, sil=args.connect is None)
+    mission, airframe = load_with_gains(args.mission, args.gains, sil=args.connect is None, connect=args.connect)
+    _check_link_options(args, airframe)
     if args.connect is not None:
         sil_only = [o for o, given in (("--realtime", args.realtime), ("--seed", args.seed is not None),
                                        ("--wind", args.wind is not None), ("--plant-set", bool(args.plant_set)))
@@ -109,7 +139,7 @@ def run(args: argparse.Namespace) -> int:
         log_dir=args.log_dir or Path("runs") / mission.name, report_path=args.report, plot=args.plot,
         realtime=args.realtime, seed=mission.sil.seed if args.seed is None else args.seed,
         wind=args.wind or mission.sil.wind, plant_set=sets, rate_hz=args.rate or mission.control_rate_hz,
-        timeout_s=args.timeout, gain_overrides=list(args.gains),
+        timeout_s=args.timeout, gain_overrides=list(args.gains), output=args.output,
     )
 
     def on_term(signum, frame):

@@ -11,7 +11,7 @@ from pathlib import Path
 
 from ..airframe import Airframe
 from ..link.errors import LinkError, VehicleTimeout
-from ..link.session import Session
+from ..link.factory import open_vehicle_link
 from ..missions.loader import Mission
 from .csvlog import FlightLog
 from .flight import FlightAborted, FlightResult, StatusLine, fly_mission, interrupt_exit, safe_output
@@ -38,6 +38,7 @@ class FlightSetup:
     timeout_s: float = 20.0
     quiet: bool = False
     gain_overrides: list = field(default_factory=list)  # the --gain items, already applied to ``mission``
+    output: str = "actuators"  # over DDS: "actuators" (direct_actuator) or "wrench" (thrust_and_torque)
 
 
 def _confirm(link, setup: FlightSetup) -> bool:
@@ -142,8 +143,8 @@ def execute(setup: FlightSetup) -> int:
     exit_code = 1
     try:
         url = setup.connect or "udpin:127.0.0.1:0"
-        link = Session.open(url, tlog=str(out / "flight.tlog"), control_rate_hz=setup.rate_hz,
-                            safe_controls=tuple(safe) + (0.0,) * (8 - len(safe)))
+        link = open_vehicle_link(url, airframe=af, tlog=str(out / "flight.tlog"), control_rate_hz=setup.rate_hz,
+                                 safe_controls=safe, output=setup.output)
         link.on_statustext = lambda e: (status.event(f"vehicle {e.severity_name.lower()}: {e.text}")
                                         if e.severity <= WARNING else None)  # PX4's refusals and failsafes
         if setup.connect is None:
