@@ -15,6 +15,7 @@ Sources (PX4/PX4-Autopilot, field lists; MESSAGE_VERSION from docs.px4.io/<relea
     (layout unchanged, topic vehicle_command_ack_v1)
 Each class says which sets use it; px4dds.types.sets maps sets to classes and versions.
 """
+import struct
 from dataclasses import dataclass, field
 
 from cyclonedds.idl import IdlStruct
@@ -27,6 +28,34 @@ DDS_PREFIX = "px4_msgs::msg::dds_::"
 def dds_type_name(message: str) -> str:
     """DDS type name PX4's agent registers for a uORB message, e.g. 'ActuatorMotors'."""
     return f"{DDS_PREFIX}{message}_"
+
+
+CDR_LE = b"\x00\x01\x00\x00"  # XCDR1 (plain CDR) little-endian encapsulation header
+
+
+def _packed(cls, fmt: str, fields: tuple):
+    """Give a setpoint struct the offboard side writes every control step a fast ``serialize``.
+
+    Cyclone's Python serializer walks the fields one by one (~70-130 µs per sample measured here, the largest
+    share of a DDS control step: benchmarks/bench_dds_link.py); these layouts are fixed (final, XCDR1, offsets
+    checked in tests/px4dds/test_layouts), so one ``struct.pack`` gives the same bytes. Anything but the plain
+    XCDR1 little-endian form falls back to Cyclone's own serializer."""
+    pack = struct.Struct(fmt).pack
+    generic = IdlStruct.serialize
+
+    def serialize(self, buffer=None, endianness=None, use_version_2=None) -> bytes:
+        if buffer is not None or use_version_2 or (endianness is not None and endianness.name != "Little"):
+            return generic(self, buffer=buffer, endianness=endianness, use_version_2=use_version_2)
+        values = []
+        for name, count in fields:
+            if count:
+                values.extend(getattr(self, name))
+            else:
+                values.append(getattr(self, name))
+        return CDR_LE + pack(*values)
+
+    cls.serialize = serialize
+    return cls
 
 
 def _nans(n: int):
@@ -233,3 +262,18 @@ class VehicleLandDetected(IdlStruct, typename=dds_type_name("VehicleLandDetected
     rotational_movement: bool = False
     close_to_ground_or_skipped_check: bool = False
     at_rest: bool = False
+
+_packed(ActuatorMotors, '<QQH2x12f', (('timestamp', 0), ('timestamp_sample', 0), ('reversible_flags', 0),
+                                     ('control', 12)))
+
+_packed(ActuatorServos8, '<QQ8f', (('timestamp', 0), ('timestamp_sample', 0), ('control', 8)))
+
+_packed(ActuatorServos15, '<QQ15f', (('timestamp', 0), ('timestamp_sample', 0), ('control', 15)))
+
+_packed(OffboardControlMode, '<Q7?', (('timestamp', 0), ('position', 0), ('velocity', 0), ('acceleration', 0),
+                                      ('attitude', 0), ('body_rate', 0), ('thrust_and_torque', 0),
+                                      ('direct_actuator', 0)))
+
+_packed(VehicleThrustSetpoint, '<QQ3f', (('timestamp', 0), ('timestamp_sample', 0), ('xyz', 3)))
+
+_packed(VehicleTorqueSetpoint, '<QQ3f', (('timestamp', 0), ('timestamp_sample', 0), ('xyz', 3)))
