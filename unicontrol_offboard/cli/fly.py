@@ -22,8 +22,12 @@ def add_parser(sub) -> None:
     p = sub.add_parser("fly", help="fly a mission (default: against the embedded software HIL)", description=__doc__,
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("mission", help="mission name (missions/NAME.toml) or path to a .toml file")
-    p.add_argument("--connect", metavar="URL", help="fly a real vehicle: udp://:14540, udpin:HOST:PORT, udpout:HOST:PORT, "
-                   "tcp:HOST:PORT, serial:/dev/ttyACM0:921600 or /dev/ttyACM0:921600")
+    p.add_argument("--connect", metavar="URL", help="fly a real vehicle: PX4 <= v1.13 over MAVLink (udp://:14540, "
+                   "udpin:HOST:PORT, udpout:HOST:PORT, tcp:HOST:PORT, serial:/dev/ttyACM0:921600, /dev/ttyACM0:921600) "
+                   "or PX4 v1.15+ over uXRCE-DDS (dds://DOMAIN[/NAMESPACE][?px4=1.16&iface=eth0])")
+    p.add_argument("--output", choices=("actuators", "wrench"), default="actuators",
+                   help="with a dds:// URL: actuators (direct_actuator: ActuatorMotors/ActuatorServos, the default) or "
+                        "wrench (thrust_and_torque: our force and moment through PX4's own allocator, multicopters)")
     p.add_argument("--yes", action="store_true", help="with --connect: arm without asking")
     p.add_argument("--report", metavar="PATH", type=Path, help="also write the JSON report here")
     p.add_argument("--log-dir", metavar="DIR", type=Path, help="where the CSV log, .tlog, report and plots go "
@@ -43,12 +47,34 @@ def add_parser(sub) -> None:
     p.set_defaults(func=run)
 
 
+def _check_link_options(args: argparse.Namespace, airframe) -> None:
+    """A dds:// URL parses, and --output wrench only over DDS for an airframe PX4's allocator can fly."""
+    from . import UsageError
+    from ..link.errors import LinkUrlError
+    from ..link.factory import is_dds
+
+    if not is_dds(args.connect):
+        if args.output != "actuators":
+            raise UsageError("--output wrench: only with --connect dds://… (PX4 v1.15+ over uXRCE-DDS)")
+        return
+    from ..link.dds import OutputMap, OutputMapError, WrenchNormalisation, WrenchOutputError, parse_dds_url
+
+    try:
+        url = parse_dds_url(args.connect)
+        OutputMap.from_airframe(airframe, len(url.message_set.idl("actuator_servos")().control))
+        if args.output == "wrench":
+            WrenchNormalisation(airframe)
+    except (LinkUrlError, OutputMapError, WrenchOutputError) as exc:
+        raise UsageError(f"--connect {args.connect}: {exc}") from None
+
+
 def run(args: argparse.Namespace) -> int:
     from . import UsageError
     from ..runner.flight import Terminated
     from ..runner.session_flow import FlightSetup, execute
 
-    mission, airframe = load_with_gains(args.mission, args.gains, sil=args.connect is None)
+    mission, airframe = load_with_gains(args.mission, args.gains, sil=args.connect is None, connect=args.connect)
+    _check_link_options(args, airframe)
     if args.connect is not None:
         sil_only = [o for o, given in (("--realtime", args.realtime), ("--seed", args.seed is not None),
                                        ("--wind", args.wind is not None), ("--plant-set", bool(args.plant_set)))
@@ -66,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
         log_dir=args.log_dir or Path("runs") / mission.name, report_path=args.report, plot=args.plot,
         realtime=args.realtime, seed=mission.sil.seed if args.seed is None else args.seed,
         wind=args.wind or mission.sil.wind, plant_set=sets, rate_hz=args.rate or mission.control_rate_hz,
-        timeout_s=args.timeout, gain_overrides=list(args.gains),
+        timeout_s=args.timeout, gain_overrides=list(args.gains), output=args.output,
     )
 
     def on_term(signum, frame):

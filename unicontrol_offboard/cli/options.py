@@ -30,10 +30,12 @@ def check_wind_option(text: str) -> str:
         raise UsageError(f"--wind {text!r}: {exc}") from None
 
 
-def load_with_gains(name: str, gains: list[str], sil: bool = False):
+def load_with_gains(name: str, gains: list[str], sil: bool = False, connect: str | None = None):
     """The mission named on the command line, with its ``--gain`` overrides applied (UsageError if either is bad,
-    or, with ``sil``, if the embedded SIL has no plant model of the mission's airframe)."""
-    from ..link.actuators import N_CONTROLS
+    or, with ``sil``, if the embedded SIL has no plant model of the mission's airframe). More outputs than
+    SET_ACTUATOR_CONTROL_TARGET's 8 are refused for MAVLink only: over DDS (``connect`` a dds:// URL) they go to
+    ActuatorMotors (12) + ActuatorServos, checked when the link is made."""
+    from ..link.factory import max_outputs
     from ..runner.sil import sil_airframes
 
     try:
@@ -44,10 +46,12 @@ def load_with_gains(name: str, gains: list[str], sil: bool = False):
         raise UsageError(str(exc)) from None
     except GainOverrideError as exc:
         raise UsageError(f"--gain {exc}") from None
-    if len(airframe.outputs) > N_CONTROLS:
+    n_max = max_outputs(connect)
+    if n_max is not None and len(airframe.outputs) > n_max:
         raise UsageError(f"{mission.path}: mission.airframe: the {airframe.name!r} has {len(airframe.outputs)} "
-                         f"outputs, but SET_ACTUATOR_CONTROL_TARGET carries {N_CONTROLS} (one control group; "
-                         "sending several groups is not supported)")
+                         f"outputs, but SET_ACTUATOR_CONTROL_TARGET carries {n_max} (one control group; "
+                         "sending several groups is not supported); PX4 v1.15+ over DDS takes it: "
+                         "--connect dds://DOMAIN")
     if sil and airframe.name not in sil_airframes():
         raise UsageError(f"{mission.path}: mission.airframe: the embedded SIL has no plant model of the "
                          f"{airframe.name!r} (it has: {', '.join(sil_airframes())}); fly it against a vehicle "

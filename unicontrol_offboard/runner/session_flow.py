@@ -11,7 +11,7 @@ from pathlib import Path
 
 from ..airframe import Airframe
 from ..link.errors import LinkError, VehicleTimeout
-from ..link.session import Session
+from ..link.factory import open_vehicle_link
 from ..missions.loader import Mission
 from .csvlog import FlightLog
 from .flight import FlightAborted, FlightResult, StatusLine, fly_mission, interrupt_exit
@@ -40,6 +40,7 @@ class FlightSetup:
     timeout_s: float = 20.0
     quiet: bool = False
     gain_overrides: list = field(default_factory=list)  # the --gain items, already applied to ``mission``
+    output: str = "actuators"  # over DDS: "actuators" (direct_actuator) or "wrench" (thrust_and_torque)
 
 
 class SilPlantExited(RuntimeError):
@@ -123,7 +124,7 @@ class FlightRun:
         self.log = FlightLog(self.out / "flight.csv", setup.airframe.outputs)
         self.safe = safe_output(setup.airframe)
         self.plant: SilPlant | None = None
-        self.link: Session | None = None
+        self.link = None  # a VehicleLink (link/interface.py) once opened
         self.result = FlightResult(False, None, 0.0, 0.0, 0)
         self.extra: dict = {"link": _link_name(setup), "gains": _gains_flown(setup)}
         for w in self.extra["gains"]["warnings"]:
@@ -133,9 +134,9 @@ class FlightRun:
         """Open the link (a free local UDP port for the embedded plant) and, without ``--connect``, start the plant
         that sends to it."""
         setup, status = self.setup, self.status
-        self.link = link = Session.open(setup.connect or "udpin:127.0.0.1:0", tlog=str(self.out / "flight.tlog"),
-                                        control_rate_hz=setup.rate_hz,
-                                        safe_controls=tuple(self.safe) + (0.0,) * (8 - len(self.safe)))
+        self.link = link = open_vehicle_link(setup.connect or "udpin:127.0.0.1:0", airframe=setup.airframe,
+                                             tlog=str(self.out / "flight.tlog"), control_rate_hz=setup.rate_hz,
+                                             safe_controls=self.safe, output=setup.output)
         link.on_statustext = lambda e: (status.event(f"vehicle {e.severity_name.lower()}: {e.text}")
                                         if e.severity <= WARNING else None)  # PX4's refusals and failsafes
         if setup.connect is None:
