@@ -51,12 +51,12 @@ class SegmentSequence:
         """Hand over from each segment that is done at ``time_s`` to the next; the segments begun (usually none),
         or None when the last one is done: the mission is."""
         started: tuple[SegmentStart, ...] = ()
-        t_seg = time_s - self.t0_s
-        while self.active.done(t_seg, state):
+        seg, t_seg = self.segments[self.index], time_s - self.t0_s
+        while seg.done(t_seg, state):
             if self.index + 1 >= len(self.segments):
                 return None
-            started += (self._begin(self.index + 1, time_s, self.active.context_after(state)),)
-            t_seg = 0.0
+            started += (self._begin(self.index + 1, time_s, seg.context_after(state)),)
+            seg, t_seg = self.segments[self.index], 0.0
         return started
 
     def reference(self, time_s: float, state: State) -> Reference:

@@ -16,6 +16,7 @@ from operator import attrgetter
 
 from ..allocation import AllocationResult
 from ..control import ControlOutput, Reference, State
+from ..missions.segments import LineRef
 
 
 @dataclass(slots=True)
@@ -30,8 +31,15 @@ class StepRecord:
     control: ControlOutput
     allocation: AllocationResult
     line_heading_deg: float  # the latest line's heading (0 before any line segment)
-    line_cross_m: float  # signed cross-track distance from the active segment's line, NaN without one
+    line: LineRef | None  # the active segment's line, if it flies one
     latency_us: float = math.nan  # state arrival → actuator message sent, set by the flight loop
+
+    @property
+    def line_cross_m(self) -> float:
+        """Signed cross-track distance from the active segment's line (NaN without one), from the line itself
+        whatever p_ref is (capture.py). Computed when asked: after the actuator message is out."""
+        line = self.line
+        return math.nan if line is None else line.project(self.state.p_i)[2]
 
 
 # (record field, its CSV columns): scalars have one column, vectors one per component
@@ -79,10 +87,10 @@ def columns(output_names: tuple[str, ...]) -> list[str]:
 
 _values = attrgetter(*(path for path, _ in FIELDS))
 _actuator_values = attrgetter(*(path for path, _ in ACTUATOR_FIELDS))
-_VECTOR, _FLAG, _PLAIN = 0, 1, 2
-_kinds = tuple(_VECTOR if len(names) > 1 else _FLAG if path in FLAGS else _PLAIN for path, names in FIELDS)
-_rounding = tuple((sum(len(names) for _, names in FIELDS[:k]), ROUNDED[path])
-                  for k, (path, _) in enumerate(FIELDS) if path in ROUNDED)
+_vector = tuple(len(names) > 1 for _, names in FIELDS)
+_first_column = [sum(len(names) for _, names in FIELDS[:k]) for k in range(len(FIELDS))]
+_flag_columns = tuple(_first_column[k] for k, (path, _) in enumerate(FIELDS) if path in FLAGS)
+_rounding = tuple((_first_column[k], ROUNDED[path]) for k, (path, _) in enumerate(FIELDS) if path in ROUNDED)
 
 
 def row_of(record: StepRecord) -> list:
@@ -90,13 +98,13 @@ def row_of(record: StepRecord) -> list:
     0/1, the rounded fields rounded; then physical signal, normalised signal and saturation per actuator."""
     row: list = []
     append = row.append
-    for v, kind in zip(_values(record), _kinds):
-        if kind == _VECTOR:
-            row += v
-        elif kind == _FLAG:
-            append(int(v))
+    for value, vector in zip(_values(record), _vector):
+        if vector:
+            row += value
         else:
-            append(v)
+            append(value)
+    for i in _flag_columns:
+        row[i] = int(row[i])
     for i, digits in _rounding:
         row[i] = round(row[i], digits)
     for signal, normalized, saturated in zip(*_actuator_values(record)):

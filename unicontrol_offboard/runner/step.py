@@ -27,7 +27,7 @@ from ..missions.sequence import SegmentSequence, SegmentStart
 from .record import StepRecord
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class Command:
     """Send ``signals`` (normalised, airframe output order); ``record`` is the step's log record."""
 
@@ -36,7 +36,7 @@ class Command:
     started: tuple[SegmentStart, ...] = ()  # segments begun at this state
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class Stale:
     """The state's time is not after the last one acted on (a repeated or reordered sample): nothing new."""
 
@@ -45,7 +45,7 @@ class Stale:
     started: tuple[SegmentStart, ...] = ()
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class MissionDone:
     """The last segment is done at this state (flight time ``t_s``); nothing is commanded for it."""
 
@@ -53,7 +53,7 @@ class MissionDone:
     started: tuple[SegmentStart, ...] = ()
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class NonFinite:
     """A NaN or inf in the state or computed from it (``reason`` says where): send ``signals``, the safe output,
     and abort."""
@@ -76,7 +76,9 @@ def hover_pitch_rad(airframe: Airframe) -> float:
 
 def non_finite_state(time_s: float, state: State) -> str | None:
     """Why the state cannot be acted on (a NaN or inf in its time or a field), or None."""
-    if math.isfinite(time_s + sum(state.p_i) + sum(state.v_b) + sum(state.q) + sum(state.omega_b)):
+    p, v, q, w = state.p_i, state.v_b, state.q, state.omega_b
+    if math.isfinite(time_s + p[0] + p[1] + p[2] + v[0] + v[1] + v[2] + q[0] + q[1] + q[2] + q[3] + w[0] + w[1]
+                     + w[2]):  # one sum: NaN and inf propagate through it
         return None
     try:
         require_finite("state time", (time_s,))
@@ -139,12 +141,10 @@ class ControlStep:
             return NonFinite(f"allocation produced a non-finite output {u!r}", self.safe_signals, started)
         seg = seq.active
         line = getattr(seg, "line", None)
-        cross = math.nan
         if line is not None:
             self.line_heading_deg = math.degrees(line.heading_rad)
-            cross = line.project(state.p_i)[2]  # from the line itself, whatever p_ref is (capture.py)
         record = StepRecord(time_s - seq.t_first_s, dt, seq.index, seg.phase or seg.kind, seg.maneuver, state, ref,
-                            out, alloc, self.line_heading_deg, cross)
+                            out, alloc, self.line_heading_deg, line)
         return Command(u, record, started)
 
     def _segment_gains(self) -> None:
