@@ -9,7 +9,7 @@ import pytest
 
 from unicontrol_offboard.airframe import RHO_SEA_LEVEL_KG_M3
 from unicontrol_offboard.allocation import make_allocator
-from unicontrol_offboard.allocation.actuators import slipstream_speed
+from unicontrol_offboard.allocation.actuators import advance_ratio, slipstream_speed
 from unicontrol_offboard.allocation.base import OperatingPoint
 
 from .conftest import airframe, weight
@@ -126,3 +126,56 @@ def test_idle_throttle_clip_equals_generic_desaturation(fw):
         np.testing.assert_allclose(res.variables, ref, rtol=1e-12)
         assert res.saturated_flags[0] and res.normalized[0] == 0.0
         np.testing.assert_allclose(res.achieved_moment, m, rtol=1e-9)
+
+
+# ---------------------------------------------------------------- issue 15 §1.1: raise only for a saturated surface
+def test_no_thrust_raise_while_every_surface_fits_at_the_slipstream_floor(fw):
+    """0.4 N and 1.0 N·m of pitch in hover: the slipstream is at its hover floor (Sect. 4.1.2), where the
+    elevator needs −32.5° of its ±50°. No surface saturates, so the thrust is not raised (Sect. 4.2.2):
+    0.4 N is below the idle thrust, so the throttle sits at idle (0.66 N), not at the 2.87 N of a raise."""
+    res = fw.steady_state(0.4, (0.0, 1.0, 0.0))
+    p = fw.airframe.propeller
+    assert res.saturated_flags == (True, False, False, False)
+    assert res.signals[0] == pytest.approx(p.idle_rpm, rel=1e-12)
+    assert res.achieved_force == pytest.approx(thrust_at_own_advance_ratio(fw, p.idle_rpm, 0.0), rel=1e-9)
+    np.testing.assert_allclose(res.achieved_moment, (0.0, 1.0, 0.0), rtol=1e-9, atol=1e-12)
+    assert res.signals[res.names.index("elevator")] == pytest.approx(-32.53, abs=0.01)
+    above_idle = fw.steady_state(1.0, (0.0, 1.0, 0.0))
+    assert above_idle.achieved_force == pytest.approx(1.0, rel=1e-9) and not above_idle.saturated
+
+
+def test_raise_starts_where_the_floor_slipstream_no_longer_suffices(fw):
+    """Just inside the elevator's reach at the floor: no raise; just beyond: the thrust whose steady
+    slipstream puts the elevator exactly at its limit."""
+    floor_auth = 50.0 * abs(fw.effectiveness_matrix(fw.hover_operating_point())[2, 2])
+    inside = fw.steady_state(1.0, (0.0, 0.999 * floor_auth, 0.0))
+    assert inside.achieved_force == pytest.approx(1.0, rel=1e-9) and not inside.saturated
+    beyond = fw.steady_state(1.0, (0.0, 1.01 * floor_auth, 0.0))
+    assert beyond.achieved_force > weight(fw.airframe)
+    assert beyond.signals[beyond.names.index("elevator")] == pytest.approx(-50.0, rel=1e-9)
+    assert beyond.achieved_moment[1] == pytest.approx(1.01 * floor_auth, rel=1e-9)
+
+
+# ------------------------------------------------------ issue 15 §1.2: advance ratio consistent with the speed
+def thrust_at_own_advance_ratio(fw, rpm, speed):
+    p = fw.airframe.propeller
+    return p.k_t(advance_ratio(speed, rpm, p.radius_m, p.j_max)) * rpm * rpm
+
+
+def test_throttle_settles_at_high_advance_ratio_in_the_200hz_loop(fw):
+    """1.708 N at 9.58 m/s (J ≈ 0.49, where Eq. 59 with the previous step's speed is unstable): the
+    propeller speed settles and its thrust at its own advance ratio equals the command."""
+    v_b = (9.58, 0.0, 0.0)
+    rpm = [fw.allocate(1.708, ZERO, v_b, 0.005).signals[0] for _ in range(400)]
+    tail = rpm[-50:]
+    assert max(tail) - min(tail) <= 1e-9 * tail[-1]
+    assert thrust_at_own_advance_ratio(fw, rpm[-1], 9.58) == pytest.approx(1.708, rel=1e-9)
+    p = fw.airframe.propeller
+    assert fw.operating_point.j[0] == pytest.approx(advance_ratio(9.58, rpm[-1], p.radius_m, p.j_max), rel=1e-9)
+
+
+@pytest.mark.parametrize("steps", [20, 21])
+def test_steady_state_does_not_depend_on_when_it_stops(fw, steps):
+    res = fw.steady_state(1.708, ZERO, (9.58, 0.0, 0.0), max_steps=steps)
+    assert thrust_at_own_advance_ratio(fw, res.signals[0], 9.58) == pytest.approx(1.708, rel=1e-9)
+    assert res.achieved_force == pytest.approx(1.708, rel=1e-9)

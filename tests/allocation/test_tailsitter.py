@@ -53,3 +53,29 @@ def test_pitch_from_elevons_opposite_deflection(ts):
     el, er = res.signals[2], res.signals[3]
     assert el > 0 > er and el == pytest.approx(-er)
     assert res.signals[0] == pytest.approx(res.signals[1])
+
+
+# --------------------------------------------- issue 15 §1.3: the exact solution when one exists within limits
+# Force and yaw set the two thrusts (Eq. 71-72); yaw makes motor 1 faster, so the left elevon (washed by
+# motor 1) gets the stronger slipstream. At equal slipstreams the left elevon would need more than 30°.
+SPLIT_F, SPLIT_M, SPLIT_V = 7.5704, (-0.3754, 0.2132, 0.6909), (10.4348, 0.0, 0.0)
+SPLIT_SIGNALS = (11035.0, 5445.0, 24.0, 19.8)  # RPM, RPM, deg, deg (rounded)
+
+
+def assert_exact_split(res):
+    assert not res.saturated
+    assert res.achieved_force == pytest.approx(SPLIT_F, rel=1e-9)
+    np.testing.assert_allclose(res.achieved_moment, SPLIT_M, rtol=1e-9)
+    np.testing.assert_allclose(res.signals, SPLIT_SIGNALS, rtol=2e-3)
+
+
+def test_steady_state_finds_the_in_limit_solution_that_needs_a_slipstream_split(ts):
+    assert_exact_split(ts.steady_state(SPLIT_F, SPLIT_M, SPLIT_V))
+
+
+def test_200hz_loop_reaches_it_after_a_step_in_the_moment(ts):
+    for _ in range(200):
+        ts.allocate(SPLIT_F, ZERO, SPLIT_V, 0.005)
+    for _ in range(400):  # 2 s: the 2 Hz slipstream filter has settled
+        res = ts.allocate(SPLIT_F, SPLIT_M, SPLIT_V, 0.005)
+    assert_exact_split(res)

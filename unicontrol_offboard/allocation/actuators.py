@@ -39,6 +39,60 @@ def propeller_thrust(prop: Propeller, rpm: float, j: float = 0.0) -> float:
     return prop.k_t(j) * rpm * rpm
 
 
+def speed_for_thrust(prop: Propeller, thrust_n: float, speed_m_s: float) -> float:
+    """The propeller speed (RPM) whose thrust at its *own* advance ratio is ``thrust_n``: Eq. (58a) and
+    Eq. (59) solved together, ``k_t(J(u)) u² = T`` with ``J(u) = ||v_b|| / (2R u/60)`` bounded by j_max.
+
+    With ``a = 60 ||v_b|| / (2R)`` (so ``J = a/u``) and ``k_t(J) = Σ c_n Jⁿ`` the thrust is
+    ``Σ c_n aⁿ u^(2−n)``: for Table 1's quadratic a quadratic in ``u``, solved in closed form (other
+    degrees: bisection). Below ``u = a/j_max`` the bound holds J at j_max and ``T = k_t(j_max) u²``. The
+    thrust rises monotonically with ``u`` when ``k_t > 0`` and ``2k_t − J k_t' > 0`` on ``[0, j_max]``
+    (:func:`thrust_is_monotone`), so the answer is unique. ``thrust_n <= 0`` gives 0.
+    """
+    if thrust_n <= 0.0:
+        return 0.0
+    c = prop.k_t_poly
+    if speed_m_s <= 0.0 or len(c) == 1:
+        return math.sqrt(thrust_n / c[0])
+    a = 30.0 * speed_m_s / prop.radius_m
+    u_b = a / prop.j_max
+    kt_b = prop.k_t(prop.j_max)
+    if thrust_n <= kt_b * u_b * u_b:
+        return math.sqrt(thrust_n / kt_b)
+    if len(c) <= 3:
+        c1 = c[1] * a
+        c2 = (c[2] * a * a if len(c) == 3 else 0.0) - thrust_n
+        disc = c1 * c1 - 4.0 * c[0] * c2
+        if disc >= 0.0:  # the positive root, written without cancellation
+            r = math.sqrt(disc)
+            return (r - c1) / (2.0 * c[0]) if c1 <= 0.0 else -2.0 * c2 / (c1 + r)
+    lo, hi = u_b, 2.0 * u_b
+    while prop.k_t(a / hi) * hi * hi < thrust_n:
+        lo, hi = hi, 2.0 * hi
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid in (lo, hi):
+            break
+        if prop.k_t(a / mid) * mid * mid < thrust_n:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def thrust_is_monotone(prop: Propeller, samples: int = 201) -> bool:
+    """Does the thrust ``k_t(J(u)) u²`` rise with ``u`` at every airspeed? True when ``k_t(J) > 0`` and
+    ``d/du = u (2 k_t − J k_t')`` > 0 for J in ``[0, j_max]`` (checked on a grid)."""
+    c = prop.k_t_poly
+    for i in range(samples):
+        j = prop.j_max * i / (samples - 1)
+        kt = prop.k_t(j)
+        dkt = sum(n * c[n] * j ** (n - 1) for n in range(1, len(c)))
+        if not (kt > 0.0 and 2.0 * kt - j * dkt > 0.0):
+            return False
+    return True
+
+
 # --------------------------------------------------------------------------------------------
 # control surface slipstream, Eq. (60)–(61)
 

@@ -14,11 +14,20 @@ wing tilt γ). Allocation, achieved wrench, tests and the CLI all use that funct
 Per call of :meth:`Allocator.allocate` (``dt`` = time since the previous call):
 
 1. advance each slipstream filter by ``dt`` (input held since the previous call, exact ZOH), floor it
-   at the hover slipstream → ``v_s``; J from Eq. (59) with the previous step's speeds → ``op``;
+   at the hover slipstream → ``v_s``; J of each propeller → ``op`` (see below);
 2. solve for ``x`` within the limits (airframe module: square inverse + sequential desaturation, or
    the tilt-wing QP);
-3. achieved wrench ``B(op) x``; signals, PX4-normalised signals; remember the speeds (for J) and the
+3. achieved wrench ``B(op) x``; signals, PX4-normalised signals; remember the thrusts (for J) and the
    slipstream of the commanded thrusts (Eq. 61, next filter input).
+
+Advance ratio: Eq. (59) takes J from the previous step's speed. Iterated at a constant command that is
+``u_k = sqrt(T / k_t(J(u_{k−1})))``, whose multiplier ``J k_t'(J) / (2 k_t)`` is below −1 for J > 0.48
+with Table 1's k_t: the speed alternates between two values (period 2) instead of settling. We use the
+J at which the previous step's *thrust* is produced at the current airspeed — Eq. (58a) and (59) solved
+together for the speed (:func:`~.actuators.speed_for_thrust`). The thrust of a square airframe does not
+depend on J (``k_t(J) x`` is fixed by the wrench), so at a constant command J is consistent with the
+speed from the second step on and the thrust equals the command; a changing command lags one step, as
+in Eq. (59). A propeller that sat on a limit keeps Eq. (59) as printed: its speed is the limit.
 
 Normalisation (PX4 outputs): motors ``(rpm − idle)/(max − idle)`` ∈ [0, 1] (linear in speed),
 servos ``δ/δ_max`` ∈ [−1, 1], flapper ``f/f_max``.
@@ -35,7 +44,8 @@ import numpy as np
 from ..airframe import RHO_SEA_LEVEL_KG_M3, Airframe
 from ..control.types import NonFiniteInputError
 from ..frames import GRAVITY_M_S2, Vec3
-from .actuators import SecondOrderLowPass, advance_ratio, hover_slipstream_floor, slipstream_speed
+from .actuators import SecondOrderLowPass, advance_ratio, hover_slipstream_floor, slipstream_speed, \
+    speed_for_thrust, thrust_is_monotone
 from .desaturation import DEFAULT_AXIS_PRIORITY, check_priority
 from .geometry import Matrix
 from .results import AllocationResult, OperatingPoint
@@ -104,6 +114,10 @@ class Allocator:
         # fast paths: J only matters when k_t or k_q is a polynomial in J (else it is not computed and
         # reported as 0); with neither J nor slipstream the operating point is a constant.
         self._j_matters = p is not None and (len(p.k_t_poly) > 1 or len(p.k_q_poly) > 1)
+        if self._j_matters and not thrust_is_monotone(p):
+            raise ValueError(f"{af.source_path}: propeller k_t(J) must give a thrust k_t(J(u)) u^2 that rises with "
+                             "the speed u (k_t > 0 and 2 k_t - J k_t' > 0 on [0, j_max]), else Eq. (58)-(59) "
+                             "have no unique speed for a thrust")
         self._j_zero = (0.0,) * len(af.rotors)
         self._all_rotors = len(self.rotor_outputs) == self.n
         if self._all_rotors:
@@ -134,6 +148,9 @@ class Allocator:
         self._prev_sig: tuple[float, ...] = (0.0,) * self.n
         self._vs_in = [0.0] * len(self._sources)
         self._v_bl = 0.0
+        self._speed = 0.0
+        self._prev_thrust = [0.0] * len(self.airframe.rotors)
+        self._prev_pinned = [False] * len(self.airframe.rotors)
 
     def effectiveness(self, op: OperatingPoint) -> Matrix:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -168,6 +185,32 @@ class Allocator:
             s[i] = v * v
         self._scales_op, self._scales = op, s
         return s
+
+    def surface_source_rotor(self, k: int) -> int | None:
+        """Index (``airframe.rotors`` order) of the rotor washing surface ``k``; None for the flapping wing."""
+        return self._source_rotor[self._surface_source[k]]
+
+    def slipstream_model(self, k: int) -> tuple[float, float]:
+        """``(v_floor, 2/(ρA))`` of surface ``k``'s source: Eq. (61) is ``v_s² = v_bl² + 2T/(ρA)``, bounded
+        below by the hover slipstream ``v_floor`` (Sect. 4.1.2)."""
+        src = self._surface_source[k]
+        return self._source_floor[src], self._source_2_over_rho_a[src]
+
+    @property
+    def longitudinal_speed(self) -> float:
+        """``v_bl`` of the last call (m/s, along f̂_b)."""
+        return self._v_bl
+
+    @property
+    def airspeed(self) -> float:
+        """``||v_b||`` of the last call (m/s; kept only when k_t or k_q depends on J, else 0)."""
+        return self._speed
+
+    def steady_slipstream(self, k: int, source_thrust: float) -> float:
+        """Surface ``k``'s slipstream once the filter settles on a source thrust (Eq. 61, floored)."""
+        floor, c = self.slipstream_model(k)
+        v2 = self._v_bl * self._v_bl + (source_thrust if source_thrust > 0.0 else 0.0) * c
+        return max(floor, math.sqrt(v2))
 
     def unit_operating_point(self) -> OperatingPoint:
         """J = 0 for every rotor, v_s = 1 m/s for every surface (γ as currently set)."""
@@ -220,6 +263,8 @@ class Allocator:
             for i in self.rotor_outputs:
                 sig[i] = math.sqrt(x0)
         self._prev_sig = tuple(sig)
+        self._prev_thrust = [share] * len(self.airframe.rotors)
+        self._prev_pinned = [False] * len(self.airframe.rotors)
         for k, filt in enumerate(self._filters):
             v = max(self._source_floor[k], slipstream_speed(v_bl, share, self._source_area[k]))
             self._vs_in[k] = v
@@ -235,10 +280,8 @@ class Allocator:
             return self._const_op
         self._v_bl = vx * fh[0] + vy * fh[1] + vz * fh[2]
         if self._j_matters:
-            p = self.airframe.propeller
-            speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-            r, jm, prev = p.radius_m, p.j_max, self._prev_sig
-            j = tuple([advance_ratio(speed, prev[i], r, jm) for i in self.rotor_outputs])
+            speed = self._speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+            j = tuple([self._rotor_j(k, speed) for k in range(len(self.rotor_outputs))])
         else:
             j = self._j_zero
         if self._filters:
@@ -248,6 +291,17 @@ class Allocator:
         else:
             v_s = ()
         return OperatingPoint._make(j, v_s, self._gamma())
+
+    def _rotor_j(self, k: int, speed: float) -> float:
+        """J of rotor ``k`` for this step (module docstring): from the previous thrust, or from the
+        previous speed when that was a limit."""
+        p = self.airframe.propeller
+        if self._prev_pinned[k]:
+            u = self._prev_sig[self.rotor_outputs[k]]
+        else:
+            u = speed_for_thrust(p, self._prev_thrust[k], speed)
+            u = p.idle_rpm if u < p.idle_rpm else p.max_rpm if u > p.max_rpm else u
+        return advance_ratio(speed, u, p.radius_m, p.j_max)
 
     def _effectiveness_now(self, op: OperatingPoint) -> Matrix:
         return self.effectiveness(op)
@@ -267,11 +321,19 @@ class Allocator:
         else:
             sig, nrm = self._signals(x)
         self._prev_sig = sig
+        p = self.airframe.propeller
+        if self._j_matters:  # the thrusts (for the next step's J) and which rotors sit on a limit
+            kt = p.k_t
+            self._prev_thrust = [kt(op.j[k]) * x[i] for k, i in enumerate(self.rotor_outputs)]
+            self._prev_pinned = [flags[i] for i in self.rotor_outputs]
         if self._source_out:  # Eq. (61) with the commanded thrust → next filter input
-            p, v2 = self.airframe.propeller, self._v_bl * self._v_bl
+            v2 = self._v_bl * self._v_bl
             for k, i in enumerate(self._source_out):
                 r = self._source_rotor[k]
-                thrust = (p.k_t(op.j[r]) if self._j_matters else self._kt0) * x[i] if r is not None else x[i]
+                if r is None:
+                    thrust = x[i]
+                else:
+                    thrust = self._prev_thrust[r] if self._j_matters else self._kt0 * x[i]
                 v = math.sqrt(v2 + (thrust if thrust > 0.0 else 0.0) * self._source_2_over_rho_a[k])
                 self._vs_in[k] = v if v > self._source_floor[k] else self._source_floor[k]
         self._op = op

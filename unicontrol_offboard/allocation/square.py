@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..airframe import Airframe
+from .actuators import advance_ratio, speed_for_thrust
 from .base import Allocator, OperatingPoint
 from .desaturation import at_limit_flags, force_interval, sequential_desaturation
 from .geometry import Matrix
@@ -79,6 +80,37 @@ class SquareAllocator(Allocator):
 
     def _solve(self, f_c, m, op):
         return self.solve_wrench((f_c, m[0], m[1], m[2]), op)
+
+    def steady_solution(self, w) -> tuple[tuple[float, ...], OperatingPoint] | None:
+        """``(x, op)``: the exact solution of wrench ``w`` at its own steady operating point — every
+        slipstream that of the thrust washing it (Eq. 61, floored, filter settled), every J that of its
+        propeller's own speed (Eq. 59 at a constant command) — at the airspeed of the last call; None if it
+        leaves a limit. One pass, no iteration: with ``B(op) = B₁ diag(s(op))``, ``y = B₁⁻¹ w = s ∘ x``
+        does not depend on ``op`` (propeller thrust ``k_t(0) y``, surface ``δ v_s² = y``)."""
+        rows = self._binv_const or self._binv1
+        if rows is None:
+            return None
+        w0, w1, w2, w3 = w
+        y = [r[0] * w0 + r[1] * w1 + r[2] * w2 + r[3] * w3 for r in rows]
+        x = list(y)
+        p, speed, j = self.airframe.propeller, self.airspeed, [0.0] * len(self.rotor_outputs)
+        thrust = [self._kt0 * y[i] for i in self.rotor_outputs]
+        if self._j_matters:
+            for k, i in enumerate(self.rotor_outputs):
+                u = speed_for_thrust(p, thrust[k], speed)
+                j[k] = advance_ratio(speed, u, p.radius_m, p.j_max)
+                x[i] = u * u
+        v_s = []
+        for k, i in enumerate(self.surface_outputs):
+            r = self.surface_source_rotor(k)
+            v = self.steady_slipstream(k, thrust[r] if r is not None else y[self.flapper_output])
+            v_s.append(v)
+            x[i] = y[i] / (v * v)
+        for xi, a, b in zip(x, self.lo, self.hi):
+            tol = 1e-12 * (b - a)
+            if not a - tol <= xi <= b + tol:
+                return None
+        return tuple(x), OperatingPoint(tuple(j), tuple(v_s), self._gamma())
 
     def solve_wrench(self, w, op: OperatingPoint):
         """``(x, flags, None)`` for wrench ``w`` at ``op``: exact inverse, else sequential desaturation.
