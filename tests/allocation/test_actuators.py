@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -10,7 +11,7 @@ import pytest
 from unicontrol_offboard.airframe import RHO_SEA_LEVEL_KG_M3
 from unicontrol_offboard.allocation import make_allocator
 from unicontrol_offboard.allocation.actuators import SecondOrderLowPass, advance_ratio, hover_slipstream_floor, \
-    propeller_thrust, slipstream_speed, step_response
+    propeller_thrust, slipstream_speed, speed_for_thrust, step_response, thrust_is_monotone
 from unicontrol_offboard.frames import GRAVITY_M_S2
 
 from .conftest import airframe
@@ -85,7 +86,7 @@ def test_advance_ratio_eq59_and_bound():
     assert all(0.0 <= j <= 0.5 for j in js) and js == sorted(js)
 
 
-def test_fixed_wing_kt_uses_bounded_j_from_previous_speed():
+def test_fixed_wing_j_is_that_of_its_own_speed_at_a_constant_command():
     af = airframe("agile_fixed_wing")
     alloc = make_allocator(af)
     v = (12.0, 0.0, 0.0)
@@ -96,6 +97,29 @@ def test_fixed_wing_kt_uses_bounded_j_from_previous_speed():
     assert propeller_thrust(af.propeller, r2.signals[0], j_expected) == pytest.approx(3.0)
     # thrust loss with speed: more RPM for the same force than at rest
     assert r2.signals[0] > math.sqrt(3.0 / af.propeller.k_t(0.0))
+
+
+@pytest.mark.parametrize("poly", [(2.245e-7, -2.212e-7, -1.439e-7), (2.245e-7, -2.212e-7, -1.439e-7, 3.0e-8),
+                                  (2.245e-7, -1.0e-7)])
+def test_speed_for_thrust_inverts_eq58a_with_its_own_advance_ratio(poly):
+    """Closed form (degree ≤ 2) and bisection (cubic) agree with Eq. (58a) at J from the speed found."""
+    prop = dataclasses.replace(airframe("agile_fixed_wing").propeller, k_t_poly=poly)
+    assert thrust_is_monotone(prop)
+    rng = np.random.default_rng(5)
+    for _ in range(300):
+        speed, rpm = float(rng.uniform(0.0, 30.0)), float(rng.uniform(200.0, 9000.0))
+        thrust = propeller_thrust(prop, rpm, advance_ratio(speed, rpm, prop.radius_m, prop.j_max))
+        assert speed_for_thrust(prop, thrust, speed) == pytest.approx(rpm, rel=1e-12)
+    assert speed_for_thrust(prop, 0.0, 5.0) == 0.0 and speed_for_thrust(prop, -1.0, 5.0) == 0.0
+
+
+def test_a_thrust_that_falls_with_speed_is_rejected():
+    """k_t(J) = (1 − 6 J) k: 2 k_t − J k_t' = 2 − 6 J < 0 past J = 1/3, so a thrust has two speeds."""
+    af = airframe("agile_fixed_wing")
+    prop = dataclasses.replace(af.propeller, k_t_poly=(2.0e-7, -1.2e-6))
+    assert not thrust_is_monotone(prop)
+    with pytest.raises(ValueError, match="rises with"):
+        make_allocator(dataclasses.replace(af, propeller=prop))
 
 
 # ---------------------------------------------------------------------------------- slipstream

@@ -100,3 +100,21 @@ def test_subprocess_entry_point():
     bad = subprocess.run([sys.executable, "-m", "unicontrol_offboard.cli", "allocate", "quadrotor", "--moment", "0"],
                          capture_output=True, text=True, cwd=REPO, timeout=60)
     assert bad.returncode == 2 and "Traceback" not in bad.stderr
+
+
+def test_issue15_cases(capsys):
+    """The three commands of issue 15 §1: no raise without saturation (the throttle sits at idle), the
+    high-advance-ratio throttle whose thrust at its own J is the command, the tailsitter's in-limit split."""
+    fw = run_json(capsys, "agile_fixed_wing", "--force", "0.4", "--moment", "0", "1.0", "0")
+    assert [a["value"] for a in fw["actuators"]] == pytest.approx([1716.0, 0.0, -32.5318, 0.0], abs=1e-3)
+    assert fw["achieved"]["force"] == pytest.approx(0.661075272, rel=1e-9)
+    hi_j = run_json(capsys, "agile_fixed_wing", "--force", "1.708", "--moment", "0", "0", "0", "--airspeed", "9.58")
+    p = airframe("agile_fixed_wing").propeller
+    rpm = hi_j["actuators"][0]["value"]
+    j = 9.58 / (2.0 * p.radius_m * rpm / 60.0)
+    assert p.k_t(j) * rpm * rpm == pytest.approx(1.708, rel=1e-9) and j < p.j_max
+    ts = run_json(capsys, "tailsitter", "--force", "7.5704", "--moment", "-0.3754", "0.2132", "0.6909",
+                  "--airspeed", "10.4348")
+    assert ts["saturated"] is False
+    assert [a["value"] for a in ts["actuators"]] == pytest.approx([11034.67, 5444.63, 23.973, 19.775], abs=0.01)
+    assert ts["achieved"]["moment"] == pytest.approx([-0.3754, 0.2132, 0.6909], rel=1e-9)

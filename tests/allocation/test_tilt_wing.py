@@ -149,3 +149,23 @@ def test_set_tilt_validates(tw):
         tw.set_tilt(math.nan)
     with pytest.raises(ValueError):
         tw.set_tilt(math.radians(120.0))
+
+
+def test_answer_stays_consistent_with_the_slipstream_it_makes(tw):
+    """A wrench made by in-limit signals (53° tilt, 31 m/s): the least-norm QP alone turns motor 5 to idle,
+    its surface loses slipstream and the loop settled with the yaw 22 % short, both surfaces at −30°.
+    With the answer kept consistent with its own slipstream the wrench is met, in steady state and after
+    a step in the 200 Hz loop."""
+    tw.set_tilt(math.radians(52.90438839523571))
+    v_b = (19.129003427524534, -0.8875549221578649, -24.49775951724996)
+    f, m = 6337.53926478, (2300.33038995, 3396.06699857, -1693.30410608)
+    res = tw.steady_state(f, m, v_b)
+    assert res.feasible and res.achieved_force == pytest.approx(f, rel=1e-9)
+    np.testing.assert_allclose(res.achieved_moment, m, rtol=1e-9)
+    tw.reset()
+    for _ in range(200):
+        tw.allocate(f, ZERO, v_b, 0.005)
+    for _ in range(600):
+        res = tw.allocate(f, m, v_b, 0.005)
+    assert res.feasible
+    np.testing.assert_allclose(res.achieved_moment, m, rtol=1e-9)

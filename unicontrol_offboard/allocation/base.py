@@ -41,14 +41,14 @@ from typing import Sequence
 
 import numpy as np
 
-from ..airframe import RHO_SEA_LEVEL_KG_M3, Airframe
+from ..airframe import Airframe
 from ..control.types import NonFiniteInputError
-from ..frames import GRAVITY_M_S2, Vec3
-from .actuators import SecondOrderLowPass, advance_ratio, hover_slipstream_floor, slipstream_speed, \
-    speed_for_thrust, thrust_is_monotone
+from ..frames import Vec3
+from .actuators import advance_ratio, speed_for_thrust, thrust_is_monotone
 from .desaturation import DEFAULT_AXIS_PRIORITY, check_priority
 from .geometry import Matrix
 from .results import AllocationResult, OperatingPoint
+from .slipstreams import Slipstreams
 
 
 def _raise_nonfinite(f_c, m_c, v_b, dt) -> None:
@@ -89,28 +89,8 @@ class Allocator:
         self._kind_of = tuple("r" if i in self.rotor_outputs else "s" if i in self.surface_outputs else "f"
                               for i in range(self.n))
         self._no_flags = (False,) * self.n
-        # slipstream sources (Eq. 61): the rotor named by each surface, else the flapping wing
-        n_thr = len(af.rotors) if af.rotors else 1
-        self._sources: list[str] = []
-        surf_src = []
-        for s in af.surfaces:
-            src = s.slipstream_rotor or (fl.name if fl is not None else None)
-            if src is None:
-                raise ValueError(f"{af.source_path}: surface {s.name!r} has no slipstream source")
-            if src not in self._sources:
-                self._sources.append(src)
-            surf_src.append(self._sources.index(src))
-        self._surface_source = tuple(surf_src)
-        rotor_index = {r.name: k for k, r in enumerate(af.rotors)}
-        self._source_out = tuple(idx[s] for s in self._sources)
-        self._source_rotor = tuple(rotor_index.get(s) for s in self._sources)
-        self._source_area = tuple(p.disk_area_m2 if s in rotor_index else math.pi * fl.stroke_radius_m ** 2
-                                  for s in self._sources)
-        self._source_floor = tuple(hover_slipstream_floor(af.mass_kg, n_thr, a, GRAVITY_M_S2)
-                                   for a in self._source_area)
-        self._source_2_over_rho_a = tuple(2.0 / (RHO_SEA_LEVEL_KG_M3 * a) for a in self._source_area)
-        self._n_thrusters = n_thr
-        self._filters = [SecondOrderLowPass() for _ in self._sources]
+        self.slipstreams = Slipstreams(af, idx)  # Eq. (61): sources, hover floors, filters
+        self._has_surfaces = len(self.slipstreams) > 0
         # fast paths: J only matters when k_t or k_q is a polynomial in J (else it is not computed and
         # reported as 0); with neither J nor slipstream the operating point is a constant.
         self._j_matters = p is not None and (len(p.k_t_poly) > 1 or len(p.k_q_poly) > 1)
@@ -126,7 +106,7 @@ class Allocator:
         self._kt0 = p.k_t(0.0) if p is not None else 1.0
         self._scales_op, self._scales = None, None
         self._const_op = None
-        if not self._j_matters and not self._filters and self._gamma() is None:
+        if not self._j_matters and not len(self.slipstreams) and self._gamma() is None:
             self._const_op = OperatingPoint(self._j_zero, (), None)
         self.reset()
 
@@ -146,7 +126,6 @@ class Allocator:
         self._started = False
         self._op: OperatingPoint | None = None
         self._prev_sig: tuple[float, ...] = (0.0,) * self.n
-        self._vs_in = [0.0] * len(self._sources)
         self._v_bl = 0.0
         self._speed = 0.0
         self._prev_thrust = [0.0] * len(self.airframe.rotors)
@@ -163,8 +142,7 @@ class Allocator:
 
     def hover_operating_point(self) -> OperatingPoint:
         """J = 0 and every slipstream at its hover floor (γ as currently set)."""
-        v = tuple(self._source_floor[k] for k in self._surface_source)
-        return OperatingPoint((0.0,) * len(self.airframe.rotors), v, self._gamma())
+        return OperatingPoint((0.0,) * len(self.airframe.rotors), self.slipstreams.hover(), self._gamma())
 
     def column_scales(self, op: OperatingPoint) -> list[float]:
         """``s(op)`` with ``B(op) = B₁ diag(s(op))``, ``B₁ = B(unit_operating_point())``.
@@ -186,16 +164,6 @@ class Allocator:
         self._scales_op, self._scales = op, s
         return s
 
-    def surface_source_rotor(self, k: int) -> int | None:
-        """Index (``airframe.rotors`` order) of the rotor washing surface ``k``; None for the flapping wing."""
-        return self._source_rotor[self._surface_source[k]]
-
-    def slipstream_model(self, k: int) -> tuple[float, float]:
-        """``(v_floor, 2/(ρA))`` of surface ``k``'s source: Eq. (61) is ``v_s² = v_bl² + 2T/(ρA)``, bounded
-        below by the hover slipstream ``v_floor`` (Sect. 4.1.2)."""
-        src = self._surface_source[k]
-        return self._source_floor[src], self._source_2_over_rho_a[src]
-
     @property
     def longitudinal_speed(self) -> float:
         """``v_bl`` of the last call (m/s, along f̂_b)."""
@@ -205,12 +173,6 @@ class Allocator:
     def airspeed(self) -> float:
         """``||v_b||`` of the last call (m/s; kept only when k_t or k_q depends on J, else 0)."""
         return self._speed
-
-    def steady_slipstream(self, k: int, source_thrust: float) -> float:
-        """Surface ``k``'s slipstream once the filter settles on a source thrust (Eq. 61, floored)."""
-        floor, c = self.slipstream_model(k)
-        v2 = self._v_bl * self._v_bl + (source_thrust if source_thrust > 0.0 else 0.0) * c
-        return max(floor, math.sqrt(v2))
 
     def unit_operating_point(self) -> OperatingPoint:
         """J = 0 for every rotor, v_s = 1 m/s for every surface (γ as currently set)."""
@@ -255,20 +217,11 @@ class Allocator:
         return None
 
     def _start(self, f_c: float, v_bl: float) -> None:
-        """First call after reset: speeds for an even share of f_c, filters at rest at its slipstream."""
-        p, share = self.airframe.propeller, max(f_c, 0.0) / self._n_thrusters
-        sig = [0.0] * self.n
-        if p is not None:
-            x0 = min(max(share / p.k_t(0.0), p.idle_rpm ** 2), p.max_rpm ** 2)
-            for i in self.rotor_outputs:
-                sig[i] = math.sqrt(x0)
-        self._prev_sig = tuple(sig)
+        """First call after reset: every thruster at an even share of f_c, filters at rest at its slipstream."""
+        share = max(f_c, 0.0) / self.slipstreams.n_thrusters
         self._prev_thrust = [share] * len(self.airframe.rotors)
         self._prev_pinned = [False] * len(self.airframe.rotors)
-        for k, filt in enumerate(self._filters):
-            v = max(self._source_floor[k], slipstream_speed(v_bl, share, self._source_area[k]))
-            self._vs_in[k] = v
-            filt.reset(v)
+        self.slipstreams.start(v_bl, share)
         self._started = True
 
     def _advance(self, f_c: float, vx: float, vy: float, vz: float, dt: float) -> OperatingPoint:
@@ -284,12 +237,7 @@ class Allocator:
             j = tuple([self._rotor_j(k, speed) for k in range(len(self.rotor_outputs))])
         else:
             j = self._j_zero
-        if self._filters:
-            v_src = [filt.step(u, dt) for filt, u in zip(self._filters, self._vs_in)]
-            v_s = tuple([v if v > fl else fl for v, fl in
-                         ((v_src[k], self._source_floor[k]) for k in self._surface_source)])
-        else:
-            v_s = ()
+        v_s = self.slipstreams.step(dt) if self._has_surfaces else ()
         return OperatingPoint._make(j, v_s, self._gamma())
 
     def _rotor_j(self, k: int, speed: float) -> float:
@@ -326,16 +274,11 @@ class Allocator:
             kt = p.k_t
             self._prev_thrust = [kt(op.j[k]) * x[i] for k, i in enumerate(self.rotor_outputs)]
             self._prev_pinned = [flags[i] for i in self.rotor_outputs]
-        if self._source_out:  # Eq. (61) with the commanded thrust → next filter input
-            v2 = self._v_bl * self._v_bl
-            for k, i in enumerate(self._source_out):
-                r = self._source_rotor[k]
-                if r is None:
-                    thrust = x[i]
-                else:
-                    thrust = self._prev_thrust[r] if self._j_matters else self._kt0 * x[i]
-                v = math.sqrt(v2 + (thrust if thrust > 0.0 else 0.0) * self._source_2_over_rho_a[k])
-                self._vs_in[k] = v if v > self._source_floor[k] else self._source_floor[k]
+        sl = self.slipstreams
+        if self._has_surfaces:  # Eq. (61) with the commanded thrust → next filter input
+            thr, kt0 = self._prev_thrust, self._kt0
+            sl.feed(self._v_bl, [x[i] if r is None else (thr[r] if self._j_matters else kt0 * x[i])
+                                 for i, r in zip(sl.source_out, sl.source_rotor)])
         self._op = op
         return AllocationResult._make(self.names, sig, self.units, nrm, f_c, m, ach[0], (ach[1], ach[2], ach[3]),
                                       feasible is False or True in flags, flags, x, feasible)

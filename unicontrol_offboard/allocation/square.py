@@ -102,8 +102,8 @@ class SquareAllocator(Allocator):
                 x[i] = u * u
         v_s = []
         for k, i in enumerate(self.surface_outputs):
-            r = self.surface_source_rotor(k)
-            v = self.steady_slipstream(k, thrust[r] if r is not None else y[self.flapper_output])
+            r = self.slipstreams.source_rotor_of(k)
+            v = self.slipstreams.steady(k, thrust[r] if r is not None else y[self.flapper_output], self.longitudinal_speed)
             v_s.append(v)
             x[i] = y[i] / (v * v)
         for xi, a, b in zip(x, self.lo, self.hi):

@@ -40,6 +40,7 @@ from ..frames import GRAVITY_M_S2, Vec3, cross
 from .base import Allocator, OperatingPoint
 from .geometry import Geometry, Matrix, columns_to_matrix, make_geometry, require_structure, rotor_column, \
     surface_column
+from .tilt_wing_slipstream import SlipstreamCoupling, consistent_answer, steady_answer
 
 DATA_TILT_DEG = 90.0  # tilt at which airframes/tilt_wing.toml gives the surface directions
 EQUALITY = 5  # daqp constraint sense
@@ -120,6 +121,7 @@ class TiltWingAllocator(Allocator):
         self._buffers: dict = {}
         self._no_rows = np.zeros((0, n))
         self._x_np, self._x_tuple = np.zeros(n), None
+        self._coupling = SlipstreamCoupling(self)
 
     # ------------------------------------------------------------------------------- tilt
     def set_tilt(self, gamma_rad: float) -> None:
@@ -183,8 +185,13 @@ class TiltWingAllocator(Allocator):
         bl[n:] = wz
         z, _, flag, _ = daqp.solve(self.H, self._f0, a, bu, bl, self._sense)
         feasible = flag >= 1
-        if not feasible:
-            z = self._best_achievable(a, wz)
+        slip = (self.z_lo, self.z_hi, op.v_s, self.longitudinal_speed ** 2, self.column_scales(op)) if op.v_s else None
+        if feasible and slip:  # keep the answer consistent with the slipstream it makes (tilt_wing_slipstream.py)
+            z = consistent_answer(self._coupling, self.H, a, wz, z, *slip)
+        elif not feasible:
+            z = steady_answer(self._coupling, self.H, a, wz, *slip) if slip else None
+            if z is None:
+                z = self._best_achievable(a, wz)
         z = np.minimum(np.maximum(z, self.z_lo), self.z_hi)
         flags = tuple(((z <= self._z_lo_in) | (z >= self._z_hi_in)).tolist())
         x = z * self.scale
