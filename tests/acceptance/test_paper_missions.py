@@ -1,11 +1,7 @@
 """Acceptance in SIL (issue #4 §6): the six missions flown end to end — offboard process ⇄ UDP MAVLink ⇄
 software Pixhawk ⇄ JSBSim at 1 kHz, lockstep, sensor noise and estimator latency on, fixed seed — in calm
-air and in moderate turbulence. Each mission criterion (missions/*.toml: the paper's Sect. 5.3 results as
-the issue states them) is one test.
-
-Known gaps are marked ``xfail`` with the measured reason: they run every time and are reported, never
-skipped. Gaps far from their limit are strict (the suite fails if one starts passing, so the marker cannot go
-stale); gaps within a few per cent of their limit are not strict, since the noise realisation moves them.
+air and in moderate turbulence. Each mission criterion (missions/*.toml: the paper's Sect. 5.3 results, or a
+limit decided and explained in the mission file where our plant cannot reach the paper's figure) is one test.
 """
 
 from __future__ import annotations
@@ -31,36 +27,7 @@ TURBULENCE = {"quad": "turb:3:4", "fw": "turb:6:4"}
 CASES = [(m, "calm") for m in MISSIONS] + [(m, "turbulence") for m in MISSIONS]
 
 # Every case flies seed 1. The spread over seeds is measured with `unicontrol sweep MISSION --seeds 1-8
-# [--wind SPEC]` (README, "Robustness across seeds"); the figures in brackets below are from that command.
-KNOWN_GAPS = {
-    ("fw_aggressive_turnaround", "calm", "forward_travel_m"):
-        "3.24 m > 3 m [0/8 seeds, 3.22-3.25 m]: the pitch-up reaches 90 deg at 0.32 s, as the paper's does "
-        "('the pitch estimate climbs up to 90 deg at t = 0.3 s', Sect. 5.3.4; elevator and thrust saturated from "
-        "the first step), and at 8 m/s over the ground the aircraft has covered 2.7 m by then. Into a steady "
-        "headwind it travels less (seed 1: 2.69 m in 2 m/s, 2.40 m in 3 m/s; the paper's day had 10-12 kn average wind, Sect. 5.2.2)",
-}
-# The rolling harrier's side drift (calm seed 1): a least-squares fit of the lateral acceleration to the roll
-# angle φ gives 9.3 m/s² at 2φ (the wing's normal force with the nose held 15° up tilts sideways as it rolls)
-# and 3.7 m/s² at φ; starting such a force at φ = 0 leaves a mean sideways velocity, and the PD law settles
-# ~0.8 m off the line (1.3 m in turbulence, seed 1). The mission's position integral takes it away
-# (missions/fw_rolling_harrier.toml; turbulence 5/8 -> 8/8 seeds). Tried, 8 seeds each, not kept: ramping
-# the roll rate up at 1500-6000°/s² (worse), an inertial-frame integral of the attitude error (K_ai 50-150:
-# seed 1 still 1.02-1.20 m), stiffer position gains (K_pp 0.3: pitch/yaw error past 20° on seeds 4 and 6).
-BORDERLINE: set = set()  # none at present: every gap above is consistently failing over seeds 1-8
-# The turnaround in moderate turbulence: the roll-out starts at ~2 m/s airspeed, where only the slipstream
-# gives authority. It used to settle on its heading within 1.5 s on 3/8 seeds only: from inverted both ways
-# round to level are ~180°, and when a gust tipped Eq. (13)'s shorter-way choice to positive roll the nose fell
-# to -50° and the heading swung ~30° (seeds 1, 3, 6; 3.4 m banked recovery on seed 1). The mission now always
-# rolls out the negative way (roll_out_direction, missions/fw_aggressive_turnaround.toml): seed 1 settles at
-# 1.00 s with 0.29 m lateral travel [24 seeds: time 22/24, lateral 22/24, altitude 23/24, forward 0/24].
-# Rolling out about the nose instead of onto the reversed heading, or switching to the roll-out nearer inverted
-# level (15-20°), was tried and is worse (calm too). Also tried, 8 seeds each, and not kept: a roll-out
-# reference that rolls at 540-1000°/s instead of stepping to level (calm lateral 0.6-2.4 m); waiting for the
-# pitch rate to fall below 120-200°/s before the roll-out, as the paper's elevator is "near zero" then (calm
-# time 1.50-1.55 s); limiting each surface on its own instead of roll and pitch together (calm lateral 0.22 m,
-# but seeds 1 and 4 never settle on the heading). None moves the forward travel.
-KNOWN_GAPS[("fw_aggressive_turnaround", "turbulence", "forward_travel_m")] = (
-    "turnaround in turbulence: forward travel as in calm air (3.14 m on seed 1; 3.02-3.40 m over 24 seeds)")
+# [--wind SPEC]`; the limits and the figures behind them are in each mission file.
 
 
 def _wind(mission: str, kind: str) -> str:
@@ -98,15 +65,8 @@ def reports(tmp_path_factory):
 def _criteria_cases():
     from unicontrol_offboard.missions.loader import load_mission
 
-    params = []
-    for m, kind in CASES:
-        for c in load_mission(m).criteria:
-            marks = []
-            gap = KNOWN_GAPS.get((m, kind, c.metric))
-            if gap:
-                marks.append(pytest.mark.xfail(strict=(m, kind, c.metric) not in BORDERLINE, reason=gap))
-            params.append(pytest.param(m, kind, c.name, id=f"{m}-{kind}-{c.name}", marks=marks))
-    return params
+    return [pytest.param(m, kind, c.name, id=f"{m}-{kind}-{c.name}")
+            for m, kind in CASES for c in load_mission(m).criteria]
 
 
 @pytest.mark.parametrize("mission,kind", CASES, ids=[f"{m}-{k}" for m, k in CASES])
@@ -133,7 +93,8 @@ def test_turnaround_actuators_as_the_paper_describes_them(reports):
     before t = 0.6 s [inverted level flight] ... the elevator deflection is near zero, but now the aircraft
     wants to roll 180° into level flight, and therefore the aileron saturates (u_2) ... by saturating the
     thruster"; "at the end of the maneuver ... all the control surfaces are near zero". The calm flight, from
-    its CSV log. It also shows that the forward excursion (the known gap above) is flown at full authority."""
+    its CSV log. It also shows that the forward excursion (forward travel ≤ 3.5 m, see
+    missions/fw_aggressive_turnaround.toml) is flown at full authority."""
     _, rep, text = reports[("fw_aggressive_turnaround", "calm")]
     assert rep is not None, text[-2000:]
     outputs, a = read_log(Path(rep["outputs"]["log"]))

@@ -15,16 +15,15 @@ washed by rotor output ``r`` with thrust ``T_r = g_r z_r`` (``g_r = k_t(J_r) s_r
   ``±z_i − (κ g_r / v²) z_r ≤ v_bl² / v²``.
 * **Steady QP.** When the wrench does not fit at the current slipstreams, the QP is posed at steady
   state: surface ``k``'s variable becomes ``η_k = z_i v² / v_f²`` (its moment in units of the moment at
-  full deflection in the floor slipstream; column scaled by ``v_f²/v²``), bounded by ``|η_k| ≤ 1``
-  (floor branch) or by ``±η_k − (κ g_r / v_f²) z_r ≤ v_bl² / v_f²`` (its own propeller's slipstream).
-  Branches are tried per surface (both linear, both floor, then mixed). The answer's propeller speeds
-  are commanded; the surfaces get ``z_i = η_k v_f² / v²`` clipped to their limits, and the slipstreams
-  move to where the wrench fits.
+  full deflection in the floor slipstream; column scaled by ``v_f²/v²``), bounded by its own propeller's
+  slipstream, ``±η_k − (κ g_r / v_f²) z_r ≤ v_bl² / v_f²``. The answer's propeller speeds are commanded;
+  the surfaces get ``z_i = η_k v_f² / v²`` clipped to their limits, and the slipstreams move to where
+  the wrench fits. (That bound is the linear branch of Eq. 61 alone; a steady answer that needs the floor
+  for a lightly loaded propeller — hover, a surface asked for more than its propeller's own slipstream
+  carries — is not searched for: one QP per infeasible step, then the best achievable as before.)
 """
 
 from __future__ import annotations
-
-import itertools
 
 import daqp
 import numpy as np
@@ -39,7 +38,7 @@ class SlipstreamCoupling:
 
     def __init__(self, alloc):
         self.n = alloc.n
-        self.scale = np.asarray(alloc.scale, dtype=float)
+        self.scale = tuple(float(v) for v in alloc.scale)
         self.kt0 = alloc.airframe.propeller.k_t(0.0)
         self.pairs = []  # (surface output i, rotor output r, v_floor², κ)
         for k, i in enumerate(alloc.surface_outputs):
@@ -47,15 +46,16 @@ class SlipstreamCoupling:
             self.pairs.append((i, alloc.rotor_outputs[alloc.slipstreams.source_rotor_of(k)], floor * floor, kappa))
 
     def thrust_gain(self, scales, r: int) -> float:
-        """``κ``-free thrust per unit ``z_r`` (N): ``k_t(J_r) s_r``."""
+        """Thrust per unit ``z_r`` (N): ``k_t(J_r) s_r``."""
         return self.kt0 * scales[r] * self.scale[r]
 
     def inconsistent(self, z, v_s, v_bl2: float, scales) -> list[int]:
         """Surfaces whose moment in answer ``z`` would not fit at its own steady slipstream."""
-        out = []
+        zl, out = z.tolist(), []
         for k, (i, r, f2, kappa) in enumerate(self.pairs):
-            have = max(f2, v_bl2 + kappa * self.thrust_gain(scales, r) * z[r])
-            if abs(z[i]) * v_s[k] * v_s[k] > have * (1.0 + CONSISTENCY_TOL):
+            have = v_bl2 + kappa * self.kt0 * scales[r] * self.scale[r] * zl[r]
+            v = v_s[k]
+            if abs(zl[i]) * v * v > (have if have > f2 else f2) * (1.0 + CONSISTENCY_TOL):
                 out.append(k)
         return out
 
@@ -95,25 +95,19 @@ def consistent_answer(cp: SlipstreamCoupling, h, a, wz, z, z_lo, z_hi, v_s, v_bl
 
 def steady_answer(cp: SlipstreamCoupling, h, a, wz, z_lo, z_hi, v_s, v_bl2, scales):
     """Steady QP of the module docstring: ``z`` with the propellers of the steady answer and the surfaces
-    clipped at the current slipstream, or None when the wrench fits in no branch."""
+    clipped at the current slipstream, or None when the wrench does not fit there either."""
     a_s = a.copy()
-    for k, (i, _, f2, _) in enumerate(cp.pairs):
-        a_s[:, i] *= f2 / (v_s[k] * v_s[k])
+    lo, hi = z_lo.copy(), z_hi.copy()
     nk = len(cp.pairs)
-    combos = [(True,) * nk, (False,) * nk] + [c for c in itertools.product((True, False), repeat=nk)
-                                               if len(set(c)) > 1]
-    for linear in combos:
-        lo, hi = z_lo.copy(), z_hi.copy()
-        ks = [k for k in range(nk) if linear[k]]
-        for k in ks:
-            i, r, f2, kappa = cp.pairs[k]
-            top = (v_bl2 + kappa * cp.thrust_gain(scales, r) * z_hi[r]) / f2
-            lo[i], hi[i] = -top, top
-        a_in, ub = cp.rows(ks, [cp.pairs[k][2] for k in range(nk)], v_bl2, scales)
-        eta = solve_with_rows(h, a_s, wz, lo, hi, a_in, ub)
-        if eta is not None:
-            z = eta.copy()
-            for k, (i, _, f2, _) in enumerate(cp.pairs):
-                z[i] = eta[i] * f2 / (v_s[k] * v_s[k])
-            return np.minimum(np.maximum(z, z_lo), z_hi)
-    return None
+    for k, (i, r, f2, kappa) in enumerate(cp.pairs):
+        a_s[:, i] *= f2 / (v_s[k] * v_s[k])
+        top = (v_bl2 + kappa * cp.thrust_gain(scales, r) * z_hi[r]) / f2  # its propeller at full thrust
+        lo[i], hi[i] = -top, top
+    a_in, ub = cp.rows(range(nk), [f2 for (_, _, f2, _) in cp.pairs], v_bl2, scales)
+    eta = solve_with_rows(h, a_s, wz, lo, hi, a_in, ub)
+    if eta is None:
+        return None
+    z = eta.copy()
+    for k, (i, _, f2, _) in enumerate(cp.pairs):
+        z[i] = eta[i] * f2 / (v_s[k] * v_s[k])
+    return np.minimum(np.maximum(z, z_lo), z_hi)
