@@ -106,7 +106,7 @@ class Allocator:
         self._kt0 = p.k_t(0.0) if p is not None else 1.0
         self._scales_op, self._scales = None, None
         self._const_op = None
-        if not self._j_matters and not len(self.slipstreams) and self._gamma() is None:
+        if not self._j_matters and not self._has_surfaces and self._gamma() is None:
             self._const_op = OperatingPoint(self._j_zero, (), None)
         self.reset()
 
