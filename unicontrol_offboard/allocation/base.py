@@ -269,10 +269,9 @@ class Allocator:
         else:
             sig, nrm = self._signals(x)
         self._prev_sig = sig
-        p = self.airframe.propeller
-        if self._j_matters:  # the thrusts (for the next step's J) and which rotors sit on a limit
-            kt = p.k_t
-            self._prev_thrust = [kt(op.j[k]) * x[i] for k, i in enumerate(self.rotor_outputs)]
+        if self._j_matters:  # the thrusts k_t(J) x (for the next step's J) and which rotors sit on a limit
+            s, kt0 = self.column_scales(op), self._kt0
+            self._prev_thrust = [kt0 * s[i] * x[i] for i in self.rotor_outputs]
             self._prev_pinned = [flags[i] for i in self.rotor_outputs]
         sl = self.slipstreams
         if self._has_surfaces:  # Eq. (61) with the commanded thrust → next filter input

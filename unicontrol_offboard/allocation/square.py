@@ -94,23 +94,28 @@ class SquareAllocator(Allocator):
         y = [r[0] * w0 + r[1] * w1 + r[2] * w2 + r[3] * w3 for r in rows]
         x = list(y)
         p, speed, j = self.airframe.propeller, self.airspeed, [0.0] * len(self.rotor_outputs)
+        lo, hi = self.lo, self.hi
         thrust = [self._kt0 * y[i] for i in self.rotor_outputs]
-        if self._j_matters:
-            for k, i in enumerate(self.rotor_outputs):
+        for k, i in enumerate(self.rotor_outputs):
+            if self._j_matters:
                 u = speed_for_thrust(p, thrust[k], speed)
                 j[k] = advance_ratio(speed, u, p.radius_m, p.j_max)
                 x[i] = u * u
+            if not _within(x[i], lo[i], hi[i]):  # a propeller out of range: no need to look further
+                return None
+        fo = self.flapper_output
+        if fo is not None and not _within(x[fo], lo[fo], hi[fo]):
+            return None
         v_s = []
         for k, i in enumerate(self.surface_outputs):
             r = self.slipstreams.source_rotor_of(k)
             v = self.slipstreams.steady(k, thrust[r] if r is not None else y[self.flapper_output], self.longitudinal_speed)
             v_s.append(v)
             x[i] = y[i] / (v * v)
-        for xi, a, b in zip(x, self.lo, self.hi):
-            tol = 1e-12 * (b - a)
-            if not a - tol <= xi <= b + tol:
+            if not _within(x[i], lo[i], hi[i]):
                 return None
         return tuple(x), OperatingPoint(tuple(j), tuple(v_s), self._gamma())
+
 
     def solve_wrench(self, w, op: OperatingPoint):
         """``(x, flags, None)`` for wrench ``w`` at ``op``: exact inverse, else sequential desaturation.
@@ -140,3 +145,8 @@ class SquareAllocator(Allocator):
         x, _ = sequential_desaturation(self.inverse_rows(op), w, lo, hi, self.axis_priority, x, self._f_interval,
                                        airmode=self.airmode)
         return x, at_limit_flags(x, lo, hi), None
+
+
+def _within(x: float, lo: float, hi: float) -> bool:
+    tol = 1e-12 * (hi - lo)
+    return lo - tol <= x <= hi + tol
