@@ -14,11 +14,20 @@ wing tilt γ). Allocation, achieved wrench, tests and the CLI all use that funct
 Per call of :meth:`Allocator.allocate` (``dt`` = time since the previous call):
 
 1. advance each slipstream filter by ``dt`` (input held since the previous call, exact ZOH), floor it
-   at the hover slipstream → ``v_s``; J from Eq. (59) with the previous step's speeds → ``op``;
+   at the hover slipstream → ``v_s``; J of each propeller → ``op`` (see below);
 2. solve for ``x`` within the limits (airframe module: square inverse + sequential desaturation, or
    the tilt-wing QP);
-3. achieved wrench ``B(op) x``; signals, PX4-normalised signals; remember the speeds (for J) and the
+3. achieved wrench ``B(op) x``; signals, PX4-normalised signals; remember the thrusts (for J) and the
    slipstream of the commanded thrusts (Eq. 61, next filter input).
+
+Advance ratio: Eq. (59) takes J from the previous step's speed. Iterated at a constant command that is
+``u_k = sqrt(T / k_t(J(u_{k−1})))``, whose multiplier ``J k_t'(J) / (2 k_t)`` is below −1 for J > 0.48
+with Table 1's k_t: the speed alternates between two values (period 2) instead of settling. We use the
+J at which the previous step's *thrust* is produced at the current airspeed — Eq. (58a) and (59) solved
+together for the speed (:func:`~.actuators.speed_for_thrust`). The thrust of a square airframe does not
+depend on J (``k_t(J) x`` is fixed by the wrench), so at a constant command J is consistent with the
+speed from the second step on and the thrust equals the command; a changing command lags one step, as
+in Eq. (59). A propeller that sat on a limit keeps Eq. (59) as printed: its speed is the limit.
 
 Normalisation (PX4 outputs): motors ``(rpm − idle)/(max − idle)`` ∈ [0, 1] (linear in speed),
 servos ``δ/δ_max`` ∈ [−1, 1], flapper ``f/f_max``.
@@ -32,13 +41,14 @@ from typing import Sequence
 
 import numpy as np
 
-from ..airframe import RHO_SEA_LEVEL_KG_M3, Airframe
+from ..airframe import Airframe
 from ..control.types import NonFiniteInputError
-from ..frames import GRAVITY_M_S2, Vec3
-from .actuators import SecondOrderLowPass, advance_ratio, hover_slipstream_floor, slipstream_speed
+from ..frames import Vec3
+from .actuators import advance_ratio, speed_for_thrust, thrust_is_monotone
 from .desaturation import DEFAULT_AXIS_PRIORITY, check_priority
 from .geometry import Matrix
 from .results import AllocationResult, OperatingPoint
+from .slipstreams import Slipstreams
 
 
 def _raise_nonfinite(f_c, m_c, v_b, dt) -> None:
@@ -79,31 +89,15 @@ class Allocator:
         self._kind_of = tuple("r" if i in self.rotor_outputs else "s" if i in self.surface_outputs else "f"
                               for i in range(self.n))
         self._no_flags = (False,) * self.n
-        # slipstream sources (Eq. 61): the rotor named by each surface, else the flapping wing
-        n_thr = len(af.rotors) if af.rotors else 1
-        self._sources: list[str] = []
-        surf_src = []
-        for s in af.surfaces:
-            src = s.slipstream_rotor or (fl.name if fl is not None else None)
-            if src is None:
-                raise ValueError(f"{af.source_path}: surface {s.name!r} has no slipstream source")
-            if src not in self._sources:
-                self._sources.append(src)
-            surf_src.append(self._sources.index(src))
-        self._surface_source = tuple(surf_src)
-        rotor_index = {r.name: k for k, r in enumerate(af.rotors)}
-        self._source_out = tuple(idx[s] for s in self._sources)
-        self._source_rotor = tuple(rotor_index.get(s) for s in self._sources)
-        self._source_area = tuple(p.disk_area_m2 if s in rotor_index else math.pi * fl.stroke_radius_m ** 2
-                                  for s in self._sources)
-        self._source_floor = tuple(hover_slipstream_floor(af.mass_kg, n_thr, a, GRAVITY_M_S2)
-                                   for a in self._source_area)
-        self._source_2_over_rho_a = tuple(2.0 / (RHO_SEA_LEVEL_KG_M3 * a) for a in self._source_area)
-        self._n_thrusters = n_thr
-        self._filters = [SecondOrderLowPass() for _ in self._sources]
+        self.slipstreams = Slipstreams(af, idx)  # Eq. (61): sources, hover floors, filters
+        self._has_surfaces = len(self.slipstreams) > 0
         # fast paths: J only matters when k_t or k_q is a polynomial in J (else it is not computed and
         # reported as 0); with neither J nor slipstream the operating point is a constant.
         self._j_matters = p is not None and (len(p.k_t_poly) > 1 or len(p.k_q_poly) > 1)
+        if self._j_matters and not thrust_is_monotone(p):
+            raise ValueError(f"{af.source_path}: propeller k_t(J) must give a thrust k_t(J(u)) u^2 that rises with "
+                             "the speed u (k_t > 0 and 2 k_t - J k_t' > 0 on [0, j_max]), else Eq. (58)-(59) "
+                             "have no unique speed for a thrust")
         self._j_zero = (0.0,) * len(af.rotors)
         self._all_rotors = len(self.rotor_outputs) == self.n
         if self._all_rotors:
@@ -112,7 +106,7 @@ class Allocator:
         self._kt0 = p.k_t(0.0) if p is not None else 1.0
         self._scales_op, self._scales = None, None
         self._const_op = None
-        if not self._j_matters and not self._filters and self._gamma() is None:
+        if not self._j_matters and not self._has_surfaces and self._gamma() is None:
             self._const_op = OperatingPoint(self._j_zero, (), None)
         self.reset()
 
@@ -132,8 +126,10 @@ class Allocator:
         self._started = False
         self._op: OperatingPoint | None = None
         self._prev_sig: tuple[float, ...] = (0.0,) * self.n
-        self._vs_in = [0.0] * len(self._sources)
         self._v_bl = 0.0
+        self._speed = 0.0
+        self._prev_thrust = [0.0] * len(self.airframe.rotors)
+        self._prev_pinned = [False] * len(self.airframe.rotors)
 
     def effectiveness(self, op: OperatingPoint) -> Matrix:  # pragma: no cover - abstract
         raise NotImplementedError
@@ -146,8 +142,7 @@ class Allocator:
 
     def hover_operating_point(self) -> OperatingPoint:
         """J = 0 and every slipstream at its hover floor (γ as currently set)."""
-        v = tuple(self._source_floor[k] for k in self._surface_source)
-        return OperatingPoint((0.0,) * len(self.airframe.rotors), v, self._gamma())
+        return OperatingPoint((0.0,) * len(self.airframe.rotors), self.slipstreams.hover(), self._gamma())
 
     def column_scales(self, op: OperatingPoint) -> list[float]:
         """``s(op)`` with ``B(op) = B₁ diag(s(op))``, ``B₁ = B(unit_operating_point())``.
@@ -168,6 +163,16 @@ class Allocator:
             s[i] = v * v
         self._scales_op, self._scales = op, s
         return s
+
+    @property
+    def longitudinal_speed(self) -> float:
+        """``v_bl`` of the last call (m/s, along f̂_b)."""
+        return self._v_bl
+
+    @property
+    def airspeed(self) -> float:
+        """``||v_b||`` of the last call (m/s; kept only when k_t or k_q depends on J, else 0)."""
+        return self._speed
 
     def unit_operating_point(self) -> OperatingPoint:
         """J = 0 for every rotor, v_s = 1 m/s for every surface (γ as currently set)."""
@@ -212,18 +217,11 @@ class Allocator:
         return None
 
     def _start(self, f_c: float, v_bl: float) -> None:
-        """First call after reset: speeds for an even share of f_c, filters at rest at its slipstream."""
-        p, share = self.airframe.propeller, max(f_c, 0.0) / self._n_thrusters
-        sig = [0.0] * self.n
-        if p is not None:
-            x0 = min(max(share / p.k_t(0.0), p.idle_rpm ** 2), p.max_rpm ** 2)
-            for i in self.rotor_outputs:
-                sig[i] = math.sqrt(x0)
-        self._prev_sig = tuple(sig)
-        for k, filt in enumerate(self._filters):
-            v = max(self._source_floor[k], slipstream_speed(v_bl, share, self._source_area[k]))
-            self._vs_in[k] = v
-            filt.reset(v)
+        """First call after reset: every thruster at an even share of f_c, filters at rest at its slipstream."""
+        share = max(f_c, 0.0) / self.slipstreams.n_thrusters
+        self._prev_thrust = [share] * len(self.airframe.rotors)
+        self._prev_pinned = [False] * len(self.airframe.rotors)
+        self.slipstreams.start(v_bl, share)
         self._started = True
 
     def _advance(self, f_c: float, vx: float, vy: float, vz: float, dt: float) -> OperatingPoint:
@@ -235,19 +233,23 @@ class Allocator:
             return self._const_op
         self._v_bl = vx * fh[0] + vy * fh[1] + vz * fh[2]
         if self._j_matters:
-            p = self.airframe.propeller
-            speed = math.sqrt(vx * vx + vy * vy + vz * vz)
-            r, jm, prev = p.radius_m, p.j_max, self._prev_sig
-            j = tuple([advance_ratio(speed, prev[i], r, jm) for i in self.rotor_outputs])
+            speed = self._speed = math.sqrt(vx * vx + vy * vy + vz * vz)
+            j = tuple([self._rotor_j(k, speed) for k in range(len(self.rotor_outputs))])
         else:
             j = self._j_zero
-        if self._filters:
-            v_src = [filt.step(u, dt) for filt, u in zip(self._filters, self._vs_in)]
-            v_s = tuple([v if v > fl else fl for v, fl in
-                         ((v_src[k], self._source_floor[k]) for k in self._surface_source)])
-        else:
-            v_s = ()
+        v_s = self.slipstreams.step(dt) if self._has_surfaces else ()
         return OperatingPoint._make(j, v_s, self._gamma())
+
+    def _rotor_j(self, k: int, speed: float) -> float:
+        """J of rotor ``k`` for this step (module docstring): from the previous thrust, or from the
+        previous speed when that was a limit."""
+        p = self.airframe.propeller
+        if self._prev_pinned[k]:
+            u = self._prev_sig[self.rotor_outputs[k]]
+        else:
+            u = speed_for_thrust(p, self._prev_thrust[k], speed)
+            u = p.idle_rpm if u < p.idle_rpm else p.max_rpm if u > p.max_rpm else u
+        return advance_ratio(speed, u, p.radius_m, p.j_max)
 
     def _effectiveness_now(self, op: OperatingPoint) -> Matrix:
         return self.effectiveness(op)
@@ -267,13 +269,15 @@ class Allocator:
         else:
             sig, nrm = self._signals(x)
         self._prev_sig = sig
-        if self._source_out:  # Eq. (61) with the commanded thrust → next filter input
-            p, v2 = self.airframe.propeller, self._v_bl * self._v_bl
-            for k, i in enumerate(self._source_out):
-                r = self._source_rotor[k]
-                thrust = (p.k_t(op.j[r]) if self._j_matters else self._kt0) * x[i] if r is not None else x[i]
-                v = math.sqrt(v2 + (thrust if thrust > 0.0 else 0.0) * self._source_2_over_rho_a[k])
-                self._vs_in[k] = v if v > self._source_floor[k] else self._source_floor[k]
+        if self._j_matters:  # the thrusts k_t(J) x (for the next step's J) and which rotors sit on a limit
+            s, kt0 = self.column_scales(op), self._kt0
+            self._prev_thrust = [kt0 * s[i] * x[i] for i in self.rotor_outputs]
+            self._prev_pinned = [flags[i] for i in self.rotor_outputs]
+        sl = self.slipstreams
+        if self._has_surfaces:  # Eq. (61) with the commanded thrust → next filter input
+            thr, kt0 = self._prev_thrust, self._kt0
+            sl.feed(self._v_bl, [x[i] if r is None else (thr[r] if self._j_matters else kt0 * x[i])
+                                 for i, r in zip(sl.source_out, sl.source_rotor)])
         self._op = op
         return AllocationResult._make(self.names, sig, self.units, nrm, f_c, m, ach[0], (ach[1], ach[2], ach[3]),
                                       feasible is False or True in flags, flags, x, feasible)
