@@ -64,7 +64,7 @@ def bench_pixhawk_inprocess(airframe: str, seconds: float, exchange_steps: int =
 
 
 def bench_hil_tcp(airframe: str, seconds: float) -> tuple[float, float]:
-    proc, ready = start_plant("--airframe", airframe, "--mode", "hil", "--hil", "tcp:127.0.0.1:0", "--quiet")
+    proc, ready = start_plant("--airframe", airframe, "--mode", "hil", "--hil", "tcpin:127.0.0.1:0", "--quiet")
     try:
         peer = Px4SimClient(int(ready["hil_port"]))
         peer.hello()

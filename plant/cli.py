@@ -8,8 +8,14 @@ software Pixhawk.
 ``--mode pixhawk`` (default): a MAVLink 2 vehicle like PX4 SITL, sending to ``--mavlink`` (default
 ``udpout:127.0.0.1:14540``, MAVSDK's ``udpin://0.0.0.0:14540``) and ``--gcs`` (default
 ``udpout:127.0.0.1:14550``; ``none`` disables it); ``serial:DEVICE:BAUD`` for a serial link.
-``--mode hil``: the simulator for a real PX4, ``--hil tcp:HOST:4560`` (TCP server, PX4 connects;
+``--mode hil``: the simulator for a real PX4, ``--hil tcpin:HOST:4560`` (TCP server, PX4 connects;
 lockstep when PX4 asks for it) or ``--hil serial:DEVICE:BAUD`` (HITL, real time).
+
+URLs (mavio/url.py, the same on the offboard side): ``udpin:`` listens, ``udpout:`` sends, ``tcpin:`` is a
+TCP server, ``tcp:``/``tcpout:`` a client, ``serial:DEVICE:BAUD``. ``tcp:HOST:PORT`` used to mean a server
+here: it is refused with a message naming ``tcpin:``. A UDP link answers one partner only: ``udpout`` its
+destination, ``udpin`` the first sender of a valid MAVLink 2 frame (replaced after 3 s of its silence);
+datagrams from anyone else are dropped and counted (mavio/udp.py).
 
 ``--set NAME=VALUE`` sets a software-Pixhawk parameter when NAME is one (e.g. ``COM_OF_LOSS_T``,
 ``EST_POS_NE_SD``; see plant/pixhawk/params.py), otherwise a plant parameter (model mismatch,
@@ -22,12 +28,12 @@ holds the world until the first one instead (bit-reproducible runs). See plant/p
 
 Starting it from another process on free ports: the parent binds its own UDP port (port 0) and
 passes ``--mavlink udpout:127.0.0.1:PORT``; the plant sends from a free port of its own and answers
-whoever writes to it. ``udpin:127.0.0.1:0`` and ``tcp:127.0.0.1:0`` bind free ports here. When the
+that port only. ``udpin:127.0.0.1:0`` and ``tcpin:127.0.0.1:0`` bind free ports here. When the
 links are open the plant prints one line on stdout::
 
     READY mode=pixhawk airframe=quadrotor mavlink=udpout:127.0.0.1:14540 mavlink_local_port=43122 gcs=... gcs_local_port=...
 
-(HIL mode: ``READY mode=hil airframe=... hil=tcp:127.0.0.1:4560 hil_port=4560``) and, with ``--ready-file PATH``,
+(HIL mode: ``READY mode=hil airframe=... hil=tcpin:127.0.0.1:4560 hil_port=4560``) and, with ``--ready-file PATH``,
 writes the same fields as JSON to PATH (atomically). SIGINT/SIGTERM stop it cleanly; the last stdout
 line is ``STATS {json}`` (counters, including bad input). A one-line status goes to stderr every
 second (``--quiet`` silences it).
@@ -42,8 +48,9 @@ import signal
 import sys
 import time
 
+from mavio import LinkUrlError, TransportError, parse_url
+from mavio.url import refuse_old_tcp_server
 from plant.pixhawk.params import PARAMS, READ_ONLY, SENSOR_MIRRORS
-from plant.transport import TransportError
 
 PARAM_NAMES = {p.name for p in PARAMS}
 
@@ -56,9 +63,11 @@ def _parser() -> argparse.ArgumentParser:
                    help="JSBSim model to fly: airframes/jsbsim/aircraft/NAME/NAME.xml (quadrotor, agile_fixed_wing); "
                         "the plant never reads the controller's airframes/*.toml")
     p.add_argument("--mode", choices=("pixhawk", "hil"), default="pixhawk")
-    p.add_argument("--mavlink", default="udpout:127.0.0.1:14540", help="offboard link URL (pixhawk mode)")
+    p.add_argument("--mavlink", default="udpout:127.0.0.1:14540",
+                   help="offboard link URL (pixhawk mode): udpout:HOST:PORT, udpin:HOST:PORT, serial:DEVICE:BAUD")
     p.add_argument("--gcs", default="udpout:127.0.0.1:14550", help="ground-station link URL or 'none'")
-    p.add_argument("--hil", default="tcp:127.0.0.1:4560", help="HIL link URL (hil mode)")
+    p.add_argument("--hil", default="tcpin:127.0.0.1:4560",
+                   help="HIL link URL (hil mode): tcpin:HOST:PORT (a TCP server PX4 connects to) or serial:DEVICE:BAUD")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--lockstep", dest="lockstep", action="store_true", default=True,
                    help="advance one control period per actuator message (default)")
@@ -152,6 +161,8 @@ def main(argv=None) -> int:
     try:
         params, plant_sets = _split_sets(args.sets)
         lat, lon, alt = _home(args.home)
+        for option, url in (("--mavlink", args.mavlink), ("--gcs", args.gcs), ("--hil", args.hil)):
+            refuse_old_tcp_server(option, url)
     except ValueError as e:
         print(f"unicontrol-plant: {e}", file=sys.stderr)
         return 2
@@ -176,12 +187,18 @@ def main(argv=None) -> int:
         if args.mode == "hil":
             return _run_hil(args, plant, stop, log)
         return _run_pixhawk(args, plant, cfg, params, stop, log)
-    except TransportError as e:
+    except (TransportError, LinkUrlError) as e:
         print(f"unicontrol-plant: {e}", file=sys.stderr)
         return 2
     except ValueError as e:  # bad parameter values, channel maps, airframe files
         print(f"unicontrol-plant: {e}", file=sys.stderr)
         return 2
+
+
+def _local_port(transport):
+    """The port a socket transport is bound to (the one to give a peer when it was 0), else ''."""
+    address = getattr(transport, "local_address", None)
+    return address[1] if address else ""
 
 
 def _status_writer(quiet: bool):
@@ -204,8 +221,8 @@ def _run_pixhawk(args, plant, cfg, params, stop, log) -> int:
                                   exchange_steps=exchange_steps)
     fields = {"mode": "pixhawk", "airframe": args.airframe}
     for name, link in loop.px.links.items():
-        fields[name if name == "gcs" else "mavlink"] = link.transport.url
-        fields[("gcs" if name == "gcs" else "mavlink") + "_local_port"] = getattr(link.transport, "local_port", "")
+        fields[name if name == "gcs" else "mavlink"] = link.transport.url.text
+        fields[("gcs" if name == "gcs" else "mavlink") + "_local_port"] = _local_port(link.transport)
     _announce(fields, args.ready_file)
     write = _status_writer(args.quiet)
     wall0 = time.monotonic()
@@ -213,7 +230,7 @@ def _run_pixhawk(args, plant, cfg, params, stop, log) -> int:
     def status(lp) -> None:
         px, t = lp.px, lp.plant.time_us / 1e6
         tr = lp.plant.truth
-        bad = sum(l.stats.bad_frames + l.stats.unknown_id for l in lp.links)
+        bad = sum(l.stats.bad_frames + l.stats.unknown_ids + l.transport.stats.foreign_datagrams for l in lp.links)
         write(f"t={t:8.2f}s x{t / max(1e-9, time.monotonic() - wall0):5.2f} {lp.mode:8s} {px.mode_name():8s} "
               f"{'ARMED' if px.armed else 'disarmed'} alt={tr.alt_msl_m - cfg.home_alt_m:7.2f}m "
               f"sp={px.stats.setpoints} bad={bad} fs={px.stats.failsafes}")
@@ -247,22 +264,23 @@ def hil_channels(plant) -> list[str]:
 
 
 def _run_hil(args, plant, stop, log) -> int:
+    from mavio import Endpoint
     from plant.hil.bridge import HilBridge, run_hil
-    from plant.link import MavlinkLink
-    from plant.transport import open_transport
-    transport = open_transport(args.hil)
+    kind = parse_url(args.hil).kind
+    link = Endpoint.open(args.hil, args.sysid, 51)
+    transport = link.transport
     steps = max(1, int(round(args.hil_dt_ms * args.physics_hz / 1000.0)))
     channels = [c.strip() for c in args.hil_channels.split(",")] if args.hil_channels else hil_channels(plant)
-    serial = args.hil.startswith("serial:") or args.hil.startswith("/")
-    bridge = HilBridge(plant, MavlinkLink(transport, args.sysid, 51), steps_per_exchange=steps, channels=channels,
-                       allow_lockstep=args.hil.startswith("tcp:") and args.lockstep, heartbeat_s=1.0 if serial else 0.0,
+    serial = kind == "serial"
+    bridge = HilBridge(plant, link, steps_per_exchange=steps, channels=channels,
+                       allow_lockstep=kind in ("tcpin", "tcpout") and args.lockstep, heartbeat_s=1.0 if serial else 0.0,
                        log=log)
     log("hil channels: " + ",".join(channels))
     if getattr(plant, "hanging", False):
         log("warning: the fixed-wing starts hanging on its propeller, and as PX4's simulator nothing holds it there "
             "(only the software Pixhawk mode does, until OFFBOARD): it falls from the first exchange")
-    _announce({"mode": "hil", "airframe": args.airframe, "hil": transport.url,
-               "hil_port": getattr(transport, "local_port", "")}, args.ready_file)
+    _announce({"mode": "hil", "airframe": args.airframe, "hil": transport.url.text,
+               "hil_port": _local_port(transport)}, args.ready_file)
     write = _status_writer(args.quiet)
 
     def status(b) -> None:
@@ -278,9 +296,8 @@ def _run_hil(args, plant, stop, log) -> int:
     finally:
         s = bridge.stats
         link_stats = bridge.link.stats
-        print("STATS " + json.dumps({**s.__dict__, "bad_crc": link_stats.bad_crc, "truncated": link_stats.truncated,
-                                     "unknown_id": link_stats.unknown_id, "sim_time_s": plant.time_us / 1e6}),
-              flush=True)
+        print("STATS " + json.dumps({**s.__dict__, **link_stats.as_dict(), **transport.stats.as_dict(),
+                                     "sim_time_s": plant.time_us / 1e6}), flush=True)
         transport.close()
     return 0
 

@@ -1,7 +1,7 @@
 """The PX4 HIL exchange: the plant as PX4's simulator (issue 3 §3).
 
 One bridge, whoever is on the other side — PX4 SITL over TCP, a Pixhawk in HITL over serial, or our
-software Pixhawk in-process (:class:`plant.link.InProcessLink`). Per exchange it
+software Pixhawk in-process (:class:`mavio.InProcessLink`). Per exchange it
 
 1. steps the physics ``steps_per_exchange`` times (the HIL period ``dt``, 4 ms by default as
    px4-jsbsim-bridge; 1 ms for the software Pixhawk),
@@ -35,7 +35,8 @@ from dataclasses import dataclass
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from mavcodec import constructor
+from mavio.codec import constructor
+from mavio.fields import to_i16 as _i16, to_u16 as _u16
 
 ARMED_FLAG = mavlink.MAV_MODE_FLAG_SAFETY_ARMED  # 128
 LOCKSTEP_FLAG = mavlink.HIL_ACTUATOR_CONTROLS_FLAGS_LOCKSTEP  # 1
@@ -47,16 +48,6 @@ DEFAULT_STATE_INTERVAL_US = 5000  # 200 Hz: what SET_MESSAGE_INTERVAL with inter
 _hil_sensor = constructor(mavlink.MAVLink_hil_sensor_message)
 _hil_state = constructor(mavlink.MAVLink_hil_state_quaternion_message)
 _hil_gps = constructor(mavlink.MAVLink_hil_gps_message)
-
-
-def _i16(x: float) -> int:
-    i = int(x + 0.5) if x >= 0 else -int(0.5 - x)  # round half away from zero
-    return -32768 if i < -32768 else 32767 if i > 32767 else i
-
-
-def _u16(x: float) -> int:
-    i = int(x + 0.5) if x > 0 else 0
-    return 65535 if i > 65535 else i
 
 
 class ChannelMap:

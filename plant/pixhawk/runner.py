@@ -53,7 +53,7 @@ import os
 import select
 import time
 
-from plant.link import InProcessLink
+from mavio import InProcessLink
 from plant.pixhawk.vehicle import MODES
 
 OFFBOARD_MODE = MODES["OFFBOARD"]
@@ -254,11 +254,10 @@ def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.
     exchanges once per control period (5 physics steps at 1 kHz), which removes most of the per-step
     message cost. A lockstep period must then be a whole number of exchanges."""
     from plant.hil.bridge import HilBridge
-    from plant.link import MavlinkLink
+    from mavio import Endpoint
     from plant.pixhawk.vehicle import SoftwarePixhawk
     from plant.pixhawk.airframe import from_model
     from plant.pixhawk.streams import GCS_DEFAULT_HZ, ONBOARD_DEFAULT_HZ
-    from plant.transport import open_transport
 
     from plant.pixhawk.params import sensor_mirrors
     af = from_model(plant.info)  # the autopilot's own figures, from the plant's JSBSim model
@@ -273,7 +272,7 @@ def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.
     links = []
     for name, url, rates in (("offboard", mavlink_url, ONBOARD_DEFAULT_HZ), ("gcs", gcs_url, GCS_DEFAULT_HZ)):
         if url:
-            link = MavlinkLink(open_transport(url), system_id, px.compid)
+            link = Endpoint.open(url, system_id, px.compid)
             px.add_link(name, link, rates)
             links.append(link)
     return PixhawkLoop(plant, bridge, px, links, lockstep=lockstep, realtime_factor=realtime_factor,

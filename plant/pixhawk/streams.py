@@ -20,7 +20,8 @@ import math
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from mavcodec import constructor
+from mavio.codec import constructor
+from mavio.fields import to_i16 as _i16
 
 M = mavlink
 _odometry = constructor(M.MAVLink_odometry_message)
@@ -234,10 +235,6 @@ def b_autopilot_version(px, now, est):
     version = (1 << 24) | (13 << 16) | (3 << 8) | 0xFF  # reports "1.13.3 release": 139 passthrough era
     return M.MAVLink_autopilot_version_message(caps, version, version, 0, 0, [0] * 8, [0] * 8, [0] * 8,
                                                0, 0, 0x5E1F0000 + px.sysid)
-
-
-def _i16(x: float) -> int:
-    return max(-32768, min(32767, int(round(x))))
 
 
 _BUILDERS = {

@@ -42,7 +42,7 @@ from pymavlink.dialects.v20 import common as mavlink
 
 from plant.pixhawk import streams as streams
 from plant.pixhawk.estimator import Estimator, EstimatorConfig, LocalTangent, TruthSample
-from mavcodec import constructor
+from mavio.codec import constructor
 from plant.pixhawk.commands import CommandHandler
 from plant.pixhawk.airframe import PixhawkAirframe
 from plant.pixhawk.nav import LandDetector, make_nav
@@ -82,14 +82,12 @@ class PixhawkStats:
     links: tuple = ()
 
     def bad_frames_total(self) -> int:
-        return sum(l.stats.bad_frames + l.stats.unknown_id for l in self.links) & 0xFFFF
+        return sum(l.stats.bad_frames + l.stats.unknown_ids for l in self.links) & 0xFFFF
 
     def as_dict(self) -> dict:
         d = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "links"}
         for i, l in enumerate(self.links):
-            s = l.stats
-            d[f"link{i}"] = {"received": s.received, "bad_crc": s.bad_crc, "truncated": s.truncated,
-                             "unknown_id": s.unknown_id, "decode_errors": s.decode_errors}
+            d[f"link{i}"] = {**l.stats.as_dict(), **l.transport.stats.as_dict()}
         return d
 
 

@@ -82,15 +82,26 @@ def test_other_systems_are_ignored():
         session.connect(timeout_s=5.0)
         other_state = dict(ROTATED, p=(99.0, 99.0, 99.0))
         port = session.transport.local_address[1]
-        with FakeVehicle(UdpIO(("127.0.0.1", port)), system_id=2, default_rates={ODOMETRY: 100.0},
-                         state=other_state):
-            assert until(lambda: session.pump(0.01) or session.stats.foreign_frames > 20)
+        other = FakeVehicle(UdpIO(("127.0.0.1", port)), system_id=2, default_rates={ODOMETRY: 100.0},
+                            state=other_state)
+        relayed = other.frame(other.odometry())
+        with other:  # from another address: dropped by the transport (its partner is the vehicle)
+            assert until(lambda: session.pump(0.01) or session.transport.stats.foreign_datagrams > 20)
             seen = set()
             for _ in range(20):
                 ev = session.wait_state(1.0)
                 seen.add(ev.state.p_i)
         assert seen == {(1.0, 2.0, -3.0)}
         assert session.vehicle.system_id == 1
+        for _ in range(5):  # from the vehicle's own address (a radio relaying two systems): dropped by the session
+            vehicle.send_raw(relayed)
+        assert until(lambda: _pumped(session).stats.foreign_frames >= 5)
+
+
+def _pumped(session, reads=50):
+    for _ in range(reads):
+        session.pump(0.0)
+    return session
 
 
 def test_request_streams_frees_the_link_first_then_asks_for_odometry_alone(connected):

@@ -38,6 +38,7 @@ def _still_answers(c) -> None:
 def test_broken_truncated_garbage_and_unknown_frames_are_counted_and_dropped():
     with vehicle() as (c, loop):
         stats = loop.links[0].stats
+        before = stats.frames_in
         good = _arm_frame(c)
         bad = bytearray(good)
         bad[12] ^= 0x55  # payload byte: CRC no longer matches
@@ -58,8 +59,9 @@ def test_broken_truncated_garbage_and_unknown_frames_are_counted_and_dropped():
         _raw(c, M.MAVLink_heartbeat_message(M.MAV_TYPE_GCS, M.MAV_AUTOPILOT_INVALID, 0, 0, 0, 3).pack(c.mav, force_mavlink1=True))
         _still_answers(c)
         assert not loop.px.armed, "the corrupted arm command must not have armed the vehicle"
-        assert stats.bad_crc >= 1 and stats.truncated >= 1 and stats.unknown_id >= 1 and stats.garbage_bytes > 0
-        assert stats.by_id.get(M.MAVLINK_MSG_ID_HEARTBEAT, 0) >= 4  # all whole heartbeats survived
+        assert stats.crc_errors >= 1 and stats.truncated_frames >= 1 and stats.unknown_ids >= 1
+        assert stats.junk_bytes > 0 and stats.bad_frames >= 4  # four corruption episodes at least
+        assert stats.frames_in - before == 5  # every whole frame survived: 4 HEARTBEATs (3 v2, 1 v1), the command
         assert loop.px.params["COM_OF_LOSS_T"] == 1.0  # the truncated PARAM_SET did nothing
         sys_status = c.recv("SYS_STATUS", 5.0, cond=lambda m: m.errors_comm > 0)
         assert sys_status is not None  # the count is visible to the peer

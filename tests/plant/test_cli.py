@@ -57,13 +57,14 @@ def test_pixhawk_process_ready_file_parameters_bad_input_and_sigterm(tmp_path):
         client.close()
     assert rc == 0, err
     stats = _stats(out)
-    assert stats["link0"]["bad_crc"] + stats["link0"]["truncated"] >= 1
+    assert stats["link0"]["crc_errors"] + stats["link0"]["truncated_frames"] >= 1 and stats["link0"]["junk_bytes"] > 0
+    assert stats["link0"]["foreign_datagrams"] == 0  # all of it came from the partner: the parser counted it
     assert stats["unsupported_commands"] == 1 and stats["sim_time_s"] > 0.5
     assert "REALTIME" in err  # the one-line status
 
 
 def test_hil_process_serves_a_px4_like_peer_and_stops_on_sigint():
-    proc, ready = start_plant("--airframe", "quadrotor", "--mode", "hil", "--hil", "tcp:127.0.0.1:0", "--quiet")
+    proc, ready = start_plant("--airframe", "quadrotor", "--mode", "hil", "--hil", "tcpin:127.0.0.1:0", "--quiet")
     try:
         port = int(ready["hil_port"])
         assert ready["mode"] == "hil" and port > 0
@@ -86,6 +87,7 @@ def test_hil_process_serves_a_px4_like_peer_and_stops_on_sigint():
     (["--airframe", "no_such_airframe"], ["no_such_airframe"]),
     (["--airframe", "quadrotor", "--mavlink", "udpout:127.0.0.1:notaport"], ["notaport"]),
     (["--airframe", "quadrotor", "--mavlink", "carrier-pigeon:1"], ["carrier-pigeon", "scheme"]),
+    (["--airframe", "quadrotor", "--mode", "hil", "--hil", "tcp:127.0.0.1:4560"], ["--hil", "tcpin:127.0.0.1:4560"]),
     (["--airframe", "quadrotor", "--set", "COM_OF_LOSS_T=-1"], ["COM_OF_LOSS_T"]),
     (["--airframe", "quadrotor", "--set", "novalue"], ["novalue"]),
     (["--airframe", "quadrotor", "--set", "SIM_GPS_HZ=5"], ["read-only", "gps_hz"]),

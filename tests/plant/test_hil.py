@@ -9,10 +9,9 @@ import threading
 import pytest
 from pymavlink.dialects.v20 import common as mavlink
 
+from mavio import Endpoint, InProcessLink
 from plant.hil.bridge import ChannelMap, HilBridge, run_hil
-from plant.link import MavlinkLink
 from plant.physics.model import Plant, PlantConfig
-from plant.transport import open_transport
 from tests.plant.mav_peer import Px4SimClient, isa_pressure_hpa, norm
 
 HOME_ALT = 30.0
@@ -26,10 +25,10 @@ class HilServer:
         self.plant = Plant(PlantConfig(airframe=airframe, seed=3, initial=initial, home_alt_m=HOME_ALT,
                                        sensor_noise=noise))
         self.logs: list[str] = []
-        self.bridge = HilBridge(self.plant, MavlinkLink(open_transport("tcp:127.0.0.1:0"), 1, 51),
+        self.bridge = HilBridge(self.plant, Endpoint.open("tcpin:127.0.0.1:0", 1, 51),
                                 steps_per_exchange=steps, lockstep_timeout_s=lockstep_timeout_s,
                                 log=self.logs.append)
-        self.port = self.bridge.link.transport.local_port
+        self.port = self.bridge.link.transport.local_address[1]
         self._stop = threading.Event()
         self._th = threading.Thread(target=run_hil, args=(self.bridge, self._stop.is_set, steps * 1e-3), daemon=True)
 
@@ -201,7 +200,6 @@ def test_fixed_wing_default_channels_give_the_moments_px4_expects():
     model's surfaces are the other way round (pixhawk/surface[i]/sign = -1), so `--mode hil` reverses them by
     default: each channel, trimmed +0.15, turns the aircraft the positive way about its axis."""
     from plant.cli import hil_channels
-    from plant.link import InProcessLink
 
     plant0 = Plant(PlantConfig(airframe="agile_fixed_wing", seed=3, initial="air:30:9", sensor_noise=False))
     channels = hil_channels(plant0)
@@ -228,7 +226,6 @@ def test_fixed_wing_default_channels_give_the_moments_px4_expects():
 
 def test_a_serial_bridge_sends_its_own_heartbeat_once_a_second():
     """PX4's USB autostart can wait for a HEARTBEAT before it starts MAVLink (HITL over serial)."""
-    from plant.link import InProcessLink
 
     plant = Plant(PlantConfig(airframe="quadrotor", seed=3))
     end, px4 = InProcessLink.pair()

@@ -10,10 +10,10 @@ import time
 
 from pymavlink.dialects.v20 import common as mavlink
 
+from mavio import Endpoint
+from mavio.serial_tty import SerialTransport
 from plant.hil.bridge import HilBridge, run_hil
-from plant.link import MavlinkLink
 from plant.physics.model import Plant, PlantConfig
-from plant.transport import SerialTransport, TransportError, open_transport
 
 M = mavlink
 
@@ -21,9 +21,10 @@ M = mavlink
 def test_hitl_over_a_pty_pair_runs_in_real_time_and_applies_actuators():
     master, slave = os.openpty()
     plant = Plant(PlantConfig(airframe="quadrotor", seed=1))
-    transport = open_transport(f"serial:{os.ttyname(slave)}:921600")
+    link = Endpoint.open(f"serial:{os.ttyname(slave)}:921600", 1, 51)
+    transport = link.transport
     assert isinstance(transport, SerialTransport)
-    bridge = HilBridge(plant, MavlinkLink(transport, 1, 51), steps_per_exchange=4, allow_lockstep=False, log=lambda s: None)
+    bridge = HilBridge(plant, link, steps_per_exchange=4, allow_lockstep=False, log=lambda s: None)
     stop = threading.Event()
     th = threading.Thread(target=run_hil, args=(bridge, stop.is_set, 0.004), daemon=True)
     th.start()
@@ -55,14 +56,3 @@ def test_hitl_over_a_pty_pair_runs_in_real_time_and_applies_actuators():
     assert bridge.armed and not bridge.lockstep  # the motor bitmask is not a lockstep request
     assert bridge.outputs == [1.0, 1.0, 1.0, 1.0]
     assert bridge.stats.lockstep_timeouts == 0
-
-
-def test_serial_url_errors_name_the_url():
-    for url, word in (("serial:/dev/does-not-exist:921600", "cannot open"), ("serial:/dev/null:12345", "baud"),
-                      ("serial:/dev/null:fast", "baud"), ("tcp:127.0.0.1:99999", "range"), ("bogus:1", "scheme")):
-        try:
-            open_transport(url)
-        except TransportError as e:
-            assert url in str(e) and word in str(e)
-        else:
-            raise AssertionError(f"{url} accepted")

@@ -22,7 +22,7 @@ from typing import Sequence
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from mavcodec import constructor
+from mavio.codec import constructor
 from .errors import LinkError
 
 N_CONTROLS = 8

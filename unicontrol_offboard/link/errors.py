@@ -10,11 +10,19 @@ A user of the link catches these, never a bare integer or a socket error:
 * :class:`ConfirmationTimeout` — the command was accepted but the vehicle's HEARTBEAT never showed the
   requested state (mode or armed flag).
 * :class:`StreamError` — a requested state stream is missing or far below the requested rate.
+
+``LinkError`` (the base), ``LinkUrlError`` and ``TransportError`` are :mod:`mavio.errors`', re-exported here;
+the others derive from ``LinkError`` too, so ``except LinkError`` catches everything the link raises.
 """
 
 from __future__ import annotations
 
 from pymavlink.dialects.v20 import common as mavlink
+
+from mavio.errors import LinkError, LinkUrlError, TransportError
+
+__all__ = ["LinkError", "LinkUrlError", "TransportError", "VehicleTimeout", "CommandDenied", "CommandTimeout",
+           "ConfirmationTimeout", "StreamError", "command_name", "result_name"]
 
 
 def command_name(command: int) -> str:
@@ -27,18 +35,6 @@ def result_name(result: int) -> str:
     """``MAV_RESULT_…`` name of a COMMAND_ACK result."""
     entry = mavlink.enums["MAV_RESULT"].get(result)
     return entry.name if entry is not None else f"MAV_RESULT {result}"
-
-
-class LinkError(Exception):
-    """Base class of every error the link raises."""
-
-
-class LinkUrlError(LinkError, ValueError):
-    """A connection URL that cannot be parsed."""
-
-
-class TransportError(LinkError, OSError):
-    """The byte transport could not be opened, or failed while in use."""
 
 
 class VehicleTimeout(LinkError, TimeoutError):

@@ -1,4 +1,4 @@
-"""The MAVLink session: one object that speaks the protocol over any :mod:`transport`.
+"""The MAVLink session: one object that speaks the protocol over any :mod:`mavio` transport.
 
 Single-threaded and event-driven: every blocking call (``connect``, ``wait_state``, commands, confirmations)
 runs :meth:`Session.pump`, which reads the transport, decodes frames, locks onto the vehicle, tracks its
@@ -37,15 +37,13 @@ from pymavlink.dialects.v20 import common as mavlink
 
 from ..control.types import State
 from .actuators import N_CONTROLS, ActuatorOutput
-from mavcodec import pack
+from mavio import FrameParser, LinkUrl, TlogWriter, Transport, open_transport, parse_url
+from mavio.codec import pack
 from .errors import LinkError
-from .framing import FrameParser, LinkStats
 from .procedures import Procedures
 from .px4 import VehicleStatus
 from .state import StateAssembler
-from .tlog import TlogWriter
-from .transport import Transport, open_transport
-from .url import LinkUrl, parse_url
+from .stats import LinkStats
 
 DEFAULT_SYSTEM_ID = 245  # an offboard computer's own system id (not the vehicle's 1, not a GCS's 255)
 DEFAULT_COMPONENT_ID = mavlink.MAV_COMP_ID_ONBOARD_COMPUTER  # 191
@@ -97,7 +95,7 @@ class Session(Procedures, ActuatorOutput):
             raise ValueError(f"safe_controls must be {N_CONTROLS} finite values")
         self._mav = mavlink.MAVLink(None, srcSystem=system_id, srcComponent=component_id)
         self._mav.robust_parsing = True
-        self._parser = FrameParser(self._mav, self.stats)
+        self._parser = FrameParser(self.stats)
         self._assembler = StateAssembler(state_source)
         self._tlog = TlogWriter(tlog) if isinstance(tlog, (str, bytes)) or hasattr(tlog, "__fspath__") else tlog
         self._write_lock = threading.Lock()
@@ -158,13 +156,13 @@ class Session(Procedures, ActuatorOutput):
 
     def _receive(self, data: bytes, arrival_ns: int) -> None:
         self.stats.bytes_in += len(data)
-        frames = self._parser.feed(data, self.transport.datagram)
-        if self._tlog is not None and frames:
+        msgs = self._parser.feed(data, self.transport.datagram)
+        if self._tlog is not None and msgs:
             with self._write_lock:
-                for _, frame in frames:
-                    self._tlog.write(frame)
-                self.stats.tlog_frames += len(frames)
-        for msg, _ in frames:
+                for msg in msgs:
+                    self._tlog.write(msg.get_msgbuf())
+                self.stats.tlog_frames += len(msgs)
+        for msg in msgs:
             self._dispatch(msg, arrival_ns)
 
     def _dispatch(self, msg, arrival_ns: int) -> None:
@@ -306,7 +304,7 @@ class Session(Procedures, ActuatorOutput):
     # ------------------------------------------------------------------ sending
 
     def send_message(self, msg) -> None:
-        """Encode (MAVLink 2, our system/component id, the next sequence number: :func:`.codec.pack`) and send
+        """Encode (MAVLink 2, our system/component id, the next sequence number: :func:`mavio.codec.pack`) and send
         one message; log it to the tlog."""
         with self._write_lock:
             buf = pack(msg, self._mav)

@@ -3,7 +3,8 @@
 from pymavlink import mavutil
 from pymavlink.dialects.v20 import common as mavlink
 
-from unicontrol_offboard.link import Session, TlogWriter, iter_tlog, open_transport, parse_url
+from mavio import TlogWriter, TransportError, iter_tlog, open_transport, parse_url
+from unicontrol_offboard.link import Session
 
 TX = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
 NAN21 = [float("nan")] + [0.0] * 20
@@ -70,7 +71,6 @@ def test_replay_every_state_with_latest_only_off(tmp_path):
 
 
 def test_unwritable_tlog_is_a_typed_error(tmp_path):
-    from unicontrol_offboard.link import TransportError
     import pytest
     with pytest.raises(TransportError, match="cannot open tlog"):
         Session.open("udp://127.0.0.1:0", tlog=str(tmp_path / "no-such-dir" / "x.tlog"))

@@ -7,9 +7,17 @@ import time
 import tty
 
 import pytest
+from pymavlink.dialects.v20 import common as mavlink
 
-from unicontrol_offboard.link import TransportError, open_transport, parse_url
-from unicontrol_offboard.link.serial_tty import SerialTransport
+from mavio import LinkUrlError, TransportError, open_transport, parse_url
+from mavio.serial_tty import SerialTransport
+
+TX = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
+
+
+def frame(custom_mode=0):
+    """A valid MAVLink 2 frame (a listening UDP transport takes its partner only from one)."""
+    return bytes(mavlink.MAVLink_heartbeat_message(2, 12, 0, custom_mode, 3, 3).pack(TX))
 
 
 def _read_until(transport, n, timeout_s=2.0):
@@ -21,34 +29,38 @@ def _read_until(transport, n, timeout_s=2.0):
 
 def test_udp_listen_replies_to_sender():
     with open_transport("udp://127.0.0.1:0") as t:
-        assert t.datagram
+        assert t.datagram and not t.connected
         assert t.read(0.0) == b""  # nothing yet, no blocking
         t.write(b"dropped")  # no peer known yet: counted, not sent
-        assert t.dropped_writes == 1
+        assert t.stats.dropped_writes == 1
         peer = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         peer.bind(("127.0.0.1", 0))
         peer.settimeout(2.0)
-        peer.sendto(b"one", t.local_address)
-        peer.sendto(b"two", t.local_address)
-        assert _read_until(t, 3) == b"one"  # one datagram per read
-        assert _read_until(t, 3) == b"two"
+        one, two = frame(1), frame(2) + b"tail"
+        peer.sendto(one, t.local_address)
+        peer.sendto(two, t.local_address)
+        assert _read_until(t, 3) == one  # one datagram per read
+        assert _read_until(t, 3) == two  # from the partner: passed up whatever it holds
+        assert t.connected and t.peer == peer.getsockname()
         t.write(b"reply")
         assert peer.recvfrom(100)[0] == b"reply"
+        assert t.stats.bytes_in == len(one) + len(two) and t.stats.bytes_out == 5
         peer.close()
 
 
 def test_udp_listen_pinned_peer_is_kept():
-    with open_transport("udp://127.0.0.1:0") as t:
+    with open_transport("udp://127.0.0.1:0", partner_silence_s=0.0) as t:
         a = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         b = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
         for s in (a, b):
             s.bind(("127.0.0.1", 0))
             s.settimeout(2.0)
-        a.sendto(b"vehicle", t.local_address)
-        assert _read_until(t, 1) == b"vehicle"
-        t.pin_peer()
-        b.sendto(b"other", t.local_address)
-        assert _read_until(t, 1) == b"other"
+        a.sendto(frame(1), t.local_address)
+        assert _read_until(t, 1) == frame(1)
+        t.pin_peer()  # for good: not even a silence lets another sender take over
+        b.sendto(frame(2), t.local_address)
+        assert t.read(0.2) == b""
+        assert t.stats.foreign_datagrams == 1
         t.write(b"to-vehicle")
         assert a.recvfrom(100)[0] == b"to-vehicle"
         a.close()
@@ -71,7 +83,7 @@ def test_udpout_sends_to_target_and_reads_replies():
         t.write(b"hello")
         data, addr = server.recvfrom(100)
         assert data == b"hello"
-        server.sendto(b"world", addr)
+        server.sendto(b"world", addr)  # from the destination: passed up even when it is not a frame
         assert _read_until(t, 5) == b"world"
     server.close()
 
@@ -112,6 +124,16 @@ def test_tcp_refused_names_url():
     s.close()  # nothing listens there now
     with pytest.raises(TransportError, match=f"tcp:127.0.0.1:{port}"):
         open_transport(f"tcp:127.0.0.1:{port}")
+
+
+@pytest.mark.parametrize("url, word", [
+    ("serial:/dev/does-not-exist:921600", "cannot open"), ("serial:/dev/null:12345", "baud"),
+    ("serial:/dev/null:fast", "baud"), ("tcpin:127.0.0.1:99999", "range"), ("bogus:1", "scheme"),
+])
+def test_url_and_device_errors_name_the_url(url, word):
+    with pytest.raises((TransportError, LinkUrlError)) as err:
+        open_transport(url)
+    assert url in str(err.value) and word in str(err.value)
 
 
 def test_serial_over_pty_pair():
@@ -161,9 +183,9 @@ def test_udp_read_gets_a_datagram_that_comes_during_or_after_the_busy_poll(spin_
     try:
         addr = t.local_address
         for delay_s in (0.0, 0.0005, 0.02):  # within the poll window, and well after it
-            timer = threading.Timer(delay_s, lambda: peer.sendto(b"\xfd-frame", addr))
+            timer = threading.Timer(delay_s, lambda: peer.sendto(frame(), addr))
             timer.start()
-            assert t.read(2.0) == b"\xfd-frame"
+            assert t.read(2.0) == frame()
             timer.join()
         assert t.read(0.0) == b"" and t.read(0.01) == b""
         t.write(b"x")  # the peer's address is pinned to `peer`; close it: the next send draws an ICMP error

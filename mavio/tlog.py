@@ -2,10 +2,8 @@
 
 A tlog is a sequence of records ``8-byte big-endian µs UNIX timestamp + one raw MAVLink frame`` — what
 ``pymavlink.mavutil.mavlink_connection("x.tlog")`` (MAVProxy, QGroundControl, ``mavlogdump.py``) reads.
-The session writes one record per frame it sends and per delimited frame it receives (including frames that
-fail their CRC, so the log shows what was on the wire); bytes that are not a frame at all (line noise, a
-truncated datagram) are counted by the session but not logged, because a reader could not resynchronise on
-them.
+The offboard session writes one record per frame it sends and per frame it decodes; what the parser drops
+(CRC errors, unknown ids, line noise, a truncated datagram) is counted there but not logged.
 
 :class:`TlogReplayTransport` feeds the frames of a log back through the ordinary transport interface (one
 frame per ``read``), so a recorded session replays offline and exactly (STYLE example 8). What the session
@@ -19,20 +17,11 @@ import time
 from typing import BinaryIO, Iterator
 
 from .errors import TransportError
+from .framing import frame_length
 from .transport import Transport
 from .url import LinkUrl
 
 _STAMP = struct.Struct(">Q")
-
-
-def frame_length(buf: bytes | bytearray | memoryview, start: int = 0) -> int:
-    """Total length of the MAVLink frame starting at ``buf[start]`` (needs 3 bytes), or 0 if no magic."""
-    magic = buf[start]
-    if magic == 0xFD:
-        return 12 + buf[start + 1] + (13 if buf[start + 2] & 0x01 else 0)
-    if magic == 0xFE:
-        return 8 + buf[start + 1]
-    return 0
 
 
 class TlogWriter:
@@ -117,10 +106,12 @@ class TlogReplayTransport(Transport):
                     return b""
                 time.sleep(wait)
         self._next += 1
+        self.stats.bytes_in += len(frame)
         return frame
 
     def write(self, data: bytes) -> None:
         self.written.append(bytes(data))
+        self.stats.bytes_out += len(data)
 
     def describe(self) -> str:
         return f"{self.url} ({len(self._records)} frames)"

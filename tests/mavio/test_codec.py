@@ -1,4 +1,4 @@
-"""The fast MAVLink codec (mavcodec, shared by the offboard link and the plant) against
+"""The fast MAVLink codec (mavio.codec, shared by the offboard link and the plant) against
 pymavlink itself: for every message of the common dialect, random field values, the same frame bytes as
 ``msg.pack(mav)`` (with the sequence number advancing) and the same decoded fields and header as
 ``MAVLink.decode``."""
@@ -11,9 +11,9 @@ import struct
 import pytest
 from pymavlink.dialects.v20 import common as mavlink
 
-import mavcodec
+from mavio import codec
 
-CODECS = [pytest.param(mavcodec, id="mavcodec")]
+CODECS = [pytest.param(codec, id="mavio.codec")]
 
 
 def _value(rng: random.Random, ftype: str, n: int):

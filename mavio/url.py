@@ -1,24 +1,34 @@
 """Connection URLs as users write them for pymavlink and MAVSDK, parsed into a typed :class:`LinkUrl`.
 
-Accepted forms (``HOST`` may be a name, an IPv4 address or ``[IPv6]``):
+One meaning per scheme, on both sides (the offboard link and the plant); ``HOST`` may be a name, an IPv4
+address or ``[IPv6]``:
 
-==============================================  =============================================================
-``udp://:PORT``, ``udp://HOST:PORT``            listen (MAVSDK ``udp://`` is the listening side)
-``udpin://HOST:PORT``, ``udpin:HOST:PORT``      listen (MAVSDK v2 / pymavlink spelling)
-``udp:HOST:PORT``                               listen (pymavlink spelling)
-``udpout://HOST:PORT``, ``udpout:HOST:PORT``    send to HOST:PORT from an ephemeral port, read the replies
-``tcp://HOST:PORT``, ``tcp:HOST:PORT``          TCP client (``tcpout:`` is accepted as a synonym)
-``serial:/dev/ttyACM0:921600``                  serial device and baud (also ``serial:///dev/…``)
-``/dev/ttyACM0:921600``, ``/dev/ttyACM0``       bare device (pymavlink style); baud defaults to 921600
-``tlog:PATH``, ``PATH.tlog``                    replay a recorded telemetry log (offline tests)
-==============================================  =============================================================
+==============================================  ==============  ==============================================
+You write                                       ``kind``        Means
+==============================================  ==============  ==============================================
+``udpin:HOST:PORT``, ``udpin://HOST:PORT``,     ``udpin``       bind HOST:PORT and listen; the first sender of
+``udp://HOST:PORT``, ``udp:HOST:PORT``                          a valid frame is the partner (:mod:`.udp`)
+``udpout:HOST:PORT``, ``udpout://HOST:PORT``    ``udpout``      send to HOST:PORT (pinned) from a free port
+``tcpin:HOST:PORT``, ``tcpin://HOST:PORT``      ``tcpin``       TCP server, one client at a time (:mod:`.tcp`)
+``tcp:HOST:PORT``, ``tcp://``, ``tcpout:``,     ``tcpout``      TCP client
+``tcpout://``
+``serial:/dev/ttyACM0:921600``,                 ``serial``      serial device and baud (baud defaults to
+``serial:///dev/…``, ``/dev/ttyACM0[:BAUD]``                    921600)
+``tlog:PATH``, ``replay:PATH``, ``PATH.tlog``   ``tlog``        replay a recorded telemetry log
+==============================================  ==============  ==============================================
 
-**Loopback by default.** Where the host is left out (``udp://:14540``, ``udpin::14540``, ``tcp::5760``) the
-link uses ``127.0.0.1`` — not all interfaces as MAVSDK and pymavlink do — so that nothing is exposed to the
-network unless asked for. Write ``udp://0.0.0.0:14540`` to listen on every interface (a Pixhawk's companion
-link over Ethernet, PX4 SITL in another container).
+This is pymavlink's grammar (``udpin``/``udpout``/``udp`` = listen, ``tcp`` = client, ``tcpin`` = server)
+and MAVSDK's (``udp://`` listens, ``tcpin://``/``tcpout://``).
 
-Port 0 is allowed for the listening forms only (the OS picks a free port; tests use it).
+**Loopback by default.** Where the host is left out (``udp://:14540``, ``udpin::14540``, ``tcpin::4560``)
+the link uses ``127.0.0.1`` — not all interfaces as MAVSDK and pymavlink do — so that nothing is exposed to
+the network unless asked for. Write ``udp://0.0.0.0:14540`` to listen on every interface.
+
+Port 0 is allowed for the listening forms only (``udpin``, ``tcpin``: the OS picks a free port).
+
+**The plant's old ``tcp:HOST:PORT``** meant a TCP *server* (PX4's ``simulator_mavlink`` connects to it).
+Here ``tcp:`` is a client on both sides; ``unicontrol-plant`` refuses ``tcp:`` with a message naming
+``tcpin:`` (:func:`refuse_old_tcp_server`) rather than silently connecting out — one meaning per scheme.
 """
 
 from __future__ import annotations
@@ -31,17 +41,20 @@ DEFAULT_HOST = "127.0.0.1"
 DEFAULT_BAUD = 921600
 
 _FORMS = (
-    "udp://:14540, udpin:HOST:PORT, udpout:HOST:PORT, tcp:HOST:PORT, "
+    "udp://:14540, udpin:HOST:PORT, udpout:HOST:PORT, tcpin:HOST:PORT, tcp:HOST:PORT, "
     "serial:/dev/ttyACM0:921600, /dev/ttyACM0:921600, tlog:FILE.tlog"
 )
-_LISTEN = ("udp://", "udpin://", "udpin:", "udp:")
-_CONNECT = ("udpout://", "udpout:")
-_TCP = ("tcp://", "tcpout://", "tcp:", "tcpout:")
+_NETWORK = (  # (kind, prefixes, listening)
+    ("udpout", ("udpout://", "udpout:"), False),
+    ("udpin", ("udp://", "udpin://", "udpin:", "udp:"), True),
+    ("tcpin", ("tcpin://", "tcpin:"), True),
+    ("tcpout", ("tcp://", "tcpout://", "tcp:", "tcpout:"), False),
+)
 
 
 @dataclass(frozen=True, slots=True)
 class LinkUrl:
-    """A parsed connection URL. ``kind`` is one of ``udpin``, ``udpout``, ``tcp``, ``serial``, ``tlog``."""
+    """A parsed connection URL. ``kind``: ``udpin``, ``udpout``, ``tcpin``, ``tcpout``, ``serial``, ``tlog``."""
 
     kind: str
     text: str
@@ -50,8 +63,12 @@ class LinkUrl:
     device: str | None = None
     baud: int | None = None
 
+    @property
+    def listening(self) -> bool:
+        return self.kind in ("udpin", "tcpin")
+
     def __str__(self) -> str:
-        if self.kind in ("udpin", "udpout", "tcp"):
+        if self.port is not None:
             host = f"[{self.host}]" if self.host and ":" in self.host else self.host
             return f"{self.kind}://{host}:{self.port}"
         if self.kind == "serial":
@@ -122,13 +139,11 @@ def parse_url(text: str) -> LinkUrl:
     if not s:
         raise _fail(text, "empty")
     low = s.lower()
-    for kind, prefixes, listen in (("udpout", _CONNECT, False), ("udpin", _LISTEN, True), ("tcp", _TCP, False)):
+    for kind, prefixes, listen in _NETWORK:
         for prefix in prefixes:
             if low.startswith(prefix):
                 host, port = _host_port(text, s[len(prefix) :], listen=listen)
                 return LinkUrl(kind, text, host=host, port=port)
-    if low.startswith(("tcpin:", "tcpin://")):
-        raise _fail(text, "a TCP server (tcpin) is not supported; connect as a client with tcp:HOST:PORT")
     if low.startswith("serial:"):
         return _serial(text, s[len("serial:") :])
     if low.startswith(("tlog:", "replay:")):
@@ -142,3 +157,14 @@ def parse_url(text: str) -> LinkUrl:
         return _serial(text, s)
     scheme = s.split(":", 1)[0] if ":" in s else s
     raise _fail(text, f"unknown scheme {scheme!r}")
+
+
+def refuse_old_tcp_server(option: str, text: str) -> None:
+    """The plant's command line: ``tcp:HOST:PORT`` used to mean a server there. Raise :class:`LinkUrlError`
+    naming ``tcpin:`` for it (``tcpout:`` — an explicit client — and every other form pass)."""
+    low = text.strip().lower()
+    if low.startswith(("tcp:", "tcp://")):
+        rest = text.strip()[len("tcp://") if low.startswith("tcp://") else len("tcp:"):]
+        raise LinkUrlError(
+            f"{option} {text!r}: tcp: is now a TCP client on both sides; for the plant's TCP server (PX4's "
+            f"simulator_mavlink connects to it) write tcpin:{rest} (or tcpout:{rest} to connect out)")

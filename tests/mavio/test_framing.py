@@ -3,7 +3,7 @@
 import pytest
 from pymavlink.dialects.v20 import common as mavlink
 
-from unicontrol_offboard.link.framing import FrameParser, LinkStats
+from mavio import FrameParser, FrameStats
 
 TX = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
 
@@ -31,27 +31,27 @@ def unknown_id(frame):
 
 
 def parser():
-    stats = LinkStats()
-    return FrameParser(mavlink.MAVLink(None, 245, 191), stats), stats
+    stats = FrameStats()
+    return FrameParser(stats), stats
 
 
 def types(out):
-    return [m.get_type() for m, _ in out]
+    return [m.get_type() for m in out]
 
 
 def test_good_frames_and_raw_bytes_returned():
     p, stats = parser()
     out = p.feed(hb() + odo(), datagram=True)
     assert types(out) == ["HEARTBEAT", "ODOMETRY"]
-    assert out[1][0].x == 1.0
-    assert bytes(out[0][1]) == hb()[:len(out[0][1])] and len(out[0][1]) == len(hb())
+    assert out[1].x == 1.0
+    assert bytes(out[0].get_msgbuf()) == hb() and bytes(out[1].get_msgbuf()) == odo()  # the frames, for a tlog
     assert stats.frames_in == 2 and stats.bad_frames == 0
 
 
 def test_crc_error_counted_and_next_frame_kept():
     p, stats = parser()
     out = p.feed(corrupt_crc(odo()) + odo(7.0), datagram=True)
-    assert types(out) == ["ODOMETRY"] and out[0][0].x == 7.0
+    assert types(out) == ["ODOMETRY"] and out[0].x == 7.0
     assert stats.crc_errors >= 1 and stats.bad_frames == 1
 
 
@@ -88,7 +88,7 @@ def test_stream_split_anywhere_with_corruption():
     for i in range(len(wire)):  # one byte at a time
         out += p.feed(wire[i:i + 1], datagram=False)
     assert types(out)[0] == "HEARTBEAT"
-    assert [m.x for m, _ in out if m.get_type() == "ODOMETRY"] == [2.0, 3.0]
+    assert [m.x for m in out if m.get_type() == "ODOMETRY"] == [2.0, 3.0]
     assert types(out).count("HEARTBEAT") == 2
     assert stats.bad_frames >= 1
 

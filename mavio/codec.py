@@ -10,12 +10,8 @@ the same pymavlink message object ``MAVLink.decode`` would (fields, header, ``ge
 ``constructor(cls)`` builds the objects a sender fills in, without pymavlink's ``__init__`` chain.
 
 ``pack`` increments the sender's sequence number (``mav.seq``), as ``MAVLink.send`` does. Signed
-sending (``mav.signing.sign_outgoing``) falls back to pymavlink. tests/link/test_codec.py checks
+sending (``mav.signing.sign_outgoing``) falls back to pymavlink. tests/mavio/test_codec.py checks
 both directions against pymavlink for every message of the dialect.
-
-This package belongs to neither side: the offboard link (``unicontrol_offboard.link``) and the plant
-(``plant.link``) both use it, and the plant still never imports ``unicontrol_offboard``
-(tests/plant/test_no_offboard_import.py).
 """
 
 from __future__ import annotations

@@ -17,7 +17,7 @@ from .errors import TransportError
 from .transport import Transport
 from .url import LinkUrl
 
-_CHUNK = 4096
+_CHUNK = 4096  # a read: ~45 ms of a 921600-baud line
 
 
 def _baud_constant(url: LinkUrl) -> int:
@@ -43,7 +43,8 @@ def configure_raw(fd: int, baud_const: int) -> None:
 
 
 class SerialTransport(Transport):
-    """A serial device opened with ``os.open`` and configured with termios."""
+    """A serial device opened with ``os.open`` and configured with termios. A device that goes away (EIO:
+    unplugged, a pty whose master closed) raises :class:`~.errors.TransportError`."""
 
     def __init__(self, url: LinkUrl, write_timeout_s: float = 1.0):
         super().__init__(url)
@@ -65,7 +66,9 @@ class SerialTransport(Transport):
 
     def _read_once(self) -> bytes:
         try:
-            return os.read(self.fd, _CHUNK)
+            data = os.read(self.fd, _CHUNK)
+            self.stats.bytes_in += len(data)
+            return data
         except BlockingIOError:
             return b""
         except OSError as exc:
@@ -87,10 +90,11 @@ class SerialTransport(Transport):
             try:
                 n = os.write(self.fd, view)
                 view = view[n:]
+                self.stats.bytes_out += n
             except BlockingIOError:
                 remaining = deadline - time.monotonic()
                 if remaining <= 0.0:
-                    self.dropped_writes += 1
+                    self.stats.dropped_writes += 1  # the peer does not read: drop the rest of this frame
                     return
                 select.select([], [self.fd], [], remaining)
             except OSError as exc:
