@@ -12,7 +12,7 @@ import select
 import socket
 
 from .errors import TransportError
-from .transport import MAX_READ, Transport, resolve, send_all, wait_readable
+from .transport import MAX_READ, SocketTransport, resolve, send_all, wait_readable
 from .url import LinkUrl
 
 
@@ -21,7 +21,7 @@ def _nodelay(sock: socket.socket) -> None:
     sock.setblocking(False)  # with a Python socket timeout, recv(MSG_DONTWAIT) would still wait for data
 
 
-class TcpTransport(Transport):
+class TcpTransport(SocketTransport):
     """TCP client (PX4 SITL's and many telemetry bridges' server side is on the vehicle)."""
 
     def __init__(self, url: LinkUrl, connect_timeout_s: float = 5.0, write_timeout_s: float | None = None):
@@ -33,13 +33,6 @@ class TcpTransport(Transport):
             raise TransportError(f"{url.text}: cannot connect to {addr[0]}:{addr[1]}: {exc}") from exc
         _nodelay(self.sock)
         self.write_timeout_s = connect_timeout_s if write_timeout_s is None else write_timeout_s
-
-    @property
-    def local_address(self) -> tuple:
-        return self.sock.getsockname()
-
-    def fileno(self) -> int:
-        return self.sock.fileno()
 
     def read(self, timeout_s: float) -> bytes:
         try:
@@ -70,38 +63,30 @@ class TcpTransport(Transport):
             raise TransportError(f"{self.url.text}: send timed out (peer not reading)")
         self.stats.bytes_out += len(data)
 
-    def close(self) -> None:
-        if not self.closed:
-            super().close()
-            self.sock.close()
 
-
-class TcpServerTransport(Transport):
-    """TCP server serving one client at a time. While a client is connected, any other that connects is
-    accepted and closed at once (``stats.refused``): the link keeps its client. When the client leaves (it
-    closes, or the connection breaks) the server listens again and serves the next one to connect."""
+class TcpServerTransport(SocketTransport):
+    """TCP server (``sock`` is the listener) serving one client at a time. While a client is connected, any
+    other that connects is accepted and closed at once (``stats.refused``): the link keeps its client. When
+    the client leaves (it closes, or the connection breaks) the server listens again and serves the next one
+    to connect."""
 
     def __init__(self, url: LinkUrl, write_timeout_s: float = 1.0):
         super().__init__(url)
         family, addr = resolve(url, stream=True)
-        self._listener = socket.socket(family, socket.SOCK_STREAM)
-        self._listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        self.sock = socket.socket(family, socket.SOCK_STREAM)
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         try:
-            self._listener.bind(addr)
+            self.sock.bind(addr)
         except OSError as exc:
-            self._listener.close()
+            self.sock.close()
             raise TransportError(f"{url.text}: cannot bind TCP server to {addr[0]}:{addr[1]}: {exc}") from exc
-        self._listener.listen(4)
-        self._listener.setblocking(False)
+        self.sock.listen(4)
+        self.sock.setblocking(False)
         self._pending = select.poll()  # is a client knocking? (one poll(0), cheaper than a failed accept)
-        self._pending.register(self._listener, select.POLLIN)
+        self._pending.register(self.sock, select.POLLIN)
         self.write_timeout_s = write_timeout_s
         self._client: socket.socket | None = None
         self.peer: tuple | None = None
-
-    @property
-    def local_address(self) -> tuple:
-        return self._listener.getsockname()
 
     @property
     def connected(self) -> bool:
@@ -109,13 +94,13 @@ class TcpServerTransport(Transport):
 
     def fileno(self) -> int:
         """The client's socket while one is connected, otherwise the listener's (it changes: ask again)."""
-        return self._client.fileno() if self._client is not None else self._listener.fileno()
+        return self._client.fileno() if self._client is not None else self.sock.fileno()
 
     def _accept(self) -> None:
         """Serve a knocking client if there is none, turn it away if there is one."""
         while self._pending.poll(0):
             try:
-                client, addr = self._listener.accept()
+                client, addr = self.sock.accept()
             except OSError:
                 return
             if self._client is not None:
@@ -135,7 +120,7 @@ class TcpServerTransport(Transport):
     def read(self, timeout_s: float) -> bytes:
         if self._client is None:
             self._accept()
-            if self._client is None and wait_readable(self._listener, timeout_s, self.url):
+            if self._client is None and wait_readable(self.sock, timeout_s, self.url):
                 self._accept()
             return b""
         client = self._client
@@ -160,16 +145,18 @@ class TcpServerTransport(Transport):
         return data
 
     def write(self, data: bytes) -> None:
-        if self._client is None:
-            self.stats.dropped_writes += 1
-            return
+        """Send to the client (waiting up to ``write_timeout_s`` for room); without one, or when it cannot get
+        through, the frame is dropped and counted. A broken connection drops the client."""
+        client = self._client
         try:
-            if send_all(self._client, data, self.write_timeout_s):
-                self.stats.bytes_out += len(data)
-                return
+            sent = client is not None and send_all(client, data, self.write_timeout_s)
         except OSError:
+            sent = False
             self._drop()
-        self.stats.dropped_writes += 1
+        if sent:
+            self.stats.bytes_out += len(data)
+        else:
+            self.stats.dropped_writes += 1
 
     def describe(self) -> str:
         host, port = self.local_address[:2]
@@ -177,7 +164,5 @@ class TcpServerTransport(Transport):
         return f"{self.url} (serving on {host}:{port}, {client})"
 
     def close(self) -> None:
-        if not self.closed:
-            super().close()
-            self._drop()
-            self._listener.close()
+        self._drop()
+        super().close()

@@ -88,6 +88,25 @@ class Transport:
         self.close()
 
 
+class SocketTransport(Transport):
+    """A transport over one socket (``sock``, set by the subclass): its address, its fd, closing it."""
+
+    sock: socket.socket
+
+    @property
+    def local_address(self) -> tuple:
+        """The address the socket is bound to (the port to give a peer when the URL said 0)."""
+        return self.sock.getsockname()
+
+    def fileno(self) -> int:
+        return self.sock.fileno()
+
+    def close(self) -> None:
+        if not self.closed:
+            super().close()
+            self.sock.close()
+
+
 def resolve(url: LinkUrl, stream: bool) -> tuple:
     """``(family, address)`` of the URL's host and port."""
     try:

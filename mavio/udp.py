@@ -37,11 +37,11 @@ import time
 
 from .errors import TransportError
 from .framing import starts_with_frame
-from .transport import MAX_READ, Transport, is_loopback, resolve, spin_yield, wait_readable
+from .transport import MAX_READ, SocketTransport, is_loopback, resolve, spin_yield, wait_readable
 from .url import LinkUrl
 
 
-class UdpTransport(Transport):
+class UdpTransport(SocketTransport):
     """UDP with one partner (module docstring): ``udpin`` latches it, ``udpout`` is pinned to it."""
 
     datagram = True
@@ -81,15 +81,8 @@ class UdpTransport(Transport):
             self._spin = self.SPIN_S if near else 0.0
 
     @property
-    def local_address(self) -> tuple:
-        return self.sock.getsockname()
-
-    @property
     def connected(self) -> bool:
         return self.peer is not None
-
-    def fileno(self) -> int:
-        return self.sock.fileno()
 
     def read(self, timeout_s: float) -> bytes:
         data = self._recv() if self._poller.poll(0) else None  # (an empty poll is cheaper than a failed recv)
@@ -157,8 +150,3 @@ class UdpTransport(Transport):
         if self.listen:
             return f"{self.url} (listening on {host}:{port}, partner {partner})"
         return f"{self.url} (from {host}:{port})"
-
-    def close(self) -> None:
-        if not self.closed:
-            super().close()
-            self.sock.close()

@@ -95,11 +95,11 @@ class ChannelMap:
 
 @dataclass
 class HilStats:
-    exchanges: int = 0
-    sensor_msgs: int = 0
-    gps_msgs: int = 0
-    state_msgs: int = 0
-    actuator_msgs: int = 0
+    exchanges: int = 0  # HIL periods stepped
+    sensor_msgs: int = 0  # HIL_SENSOR sent
+    gps_msgs: int = 0  # HIL_GPS sent
+    state_msgs: int = 0  # HIL_STATE_QUATERNION sent
+    actuator_msgs: int = 0  # HIL_ACTUATOR_CONTROLS received
     lockstep_timeouts: int = 0
     nan_controls: int = 0
     clamped_controls: int = 0

@@ -4,12 +4,11 @@ another address neither takes the peer over nor reaches the session; its datagra
 
 from __future__ import annotations
 
-import os
-import socket
-import threading
 import time
 
 from pymavlink.dialects.v20 import common as mavlink
+
+from tests.mavio.spoofer import Spoofer
 
 from .conftest import vehicle_pair
 
@@ -19,43 +18,24 @@ NAN21 = [float("nan")] + [0.0] * 20
 LAND = (4 << 16) | (6 << 24)
 
 
-class Spoofer(threading.Thread):
-    """Writes to ``target`` every 2 ms: garbage, and frames forged as system 1's autopilot (the vehicle's ids)."""
-
-    def __init__(self, target):
-        super().__init__(daemon=True)
-        self.target, self.sent = target, 0
-        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.sock.bind(("127.0.0.1", 0))
-        mav = M.MAVLink(None, 1, 1)
-        armed = M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | M.MAV_MODE_FLAG_SAFETY_ARMED
-        self.datagrams = [
-            b"\x00garbage\xfd\x02\x00", os.urandom(64),
-            M.MAVLink_heartbeat_message(M.MAV_TYPE_QUADROTOR, M.MAV_AUTOPILOT_PX4, armed, LAND, 4, 3).pack(mav),
-            M.MAVLink_odometry_message(1, M.MAV_FRAME_LOCAL_NED, M.MAV_FRAME_BODY_FRD, 99.0, 99.0, 99.0,
-                                       [1.0, 0, 0, 0], 0, 0, 0, 0, 0, 0, NAN21, NAN21, 0, 0, 0).pack(mav),
-            M.MAVLink_statustext_message(M.MAV_SEVERITY_CRITICAL, b"spoofed", 0, 0).pack(mav),
-        ]
-        self._done = threading.Event()
-
-    def run(self):
-        while not self._done.wait(0.002):
-            for d in self.datagrams:
-                self.sock.sendto(d, self.target)
-                self.sent += 1
-
-    def stop(self):
-        if self.is_alive():
-            self._done.set()
-            self.join(timeout=5)
-        self.sock.close()
+def _spoofer(target) -> Spoofer:
+    """Garbage, and frames forged as system 1's autopilot (the vehicle's ids): an armed HEARTBEAT in AUTO.LAND,
+    an ODOMETRY elsewhere, a STATUSTEXT."""
+    mav = M.MAVLink(None, 1, 1)
+    armed = M.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | M.MAV_MODE_FLAG_SAFETY_ARMED
+    return Spoofer(target, [
+        M.MAVLink_heartbeat_message(M.MAV_TYPE_QUADROTOR, M.MAV_AUTOPILOT_PX4, armed, LAND, 4, 3).pack(mav),
+        M.MAVLink_odometry_message(1, M.MAV_FRAME_LOCAL_NED, M.MAV_FRAME_BODY_FRD, 99.0, 99.0, 99.0,
+                                   [1.0, 0, 0, 0], 0, 0, 0, 0, 0, 0, NAN21, NAN21, 0, 0, 0).pack(mav),
+        M.MAVLink_statustext_message(M.MAV_SEVERITY_CRITICAL, b"spoofed", 0, 0).pack(mav),
+    ])
 
 
 def test_a_spoofer_on_another_address_neither_takes_the_peer_over_nor_feeds_the_session():
     with vehicle_pair(default_rates={ODOMETRY: 100.0}) as (session, vehicle):
         session.connect(timeout_s=5.0)
         vehicle_address = session.transport.peer
-        spoofer = Spoofer(session.transport.local_address)
+        spoofer = _spoofer(session.transport.local_address)
         spoofer.start()
         try:
             positions, modes = set(), set()

@@ -33,12 +33,17 @@ def test_written_tlog_reads_in_pymavlink(tmp_path):
     assert [t for t, _ in iter_tlog(path)][:2] == [t0, t0 + 1000]
 
 
-def test_replay_transport_drives_a_session(tmp_path):
-    path = tmp_path / "b.tlog"
+def _recorded(path):
+    """A tlog of ``_frames()``, stamped now."""
     w = TlogWriter(path)
     for f in _frames():
         w.write(f)
     w.close()
+    return path
+
+
+def test_replay_transport_drives_a_session(tmp_path):
+    path = _recorded(tmp_path / "b.tlog")
     t = open_transport(f"tlog:{path}")
     s = Session(t)
     s.connect(timeout_s=1.0)
@@ -54,11 +59,7 @@ def test_replay_transport_drives_a_session(tmp_path):
 
 
 def test_replay_every_state_with_latest_only_off(tmp_path):
-    path = tmp_path / "c.tlog"
-    w = TlogWriter(path)
-    for f in _frames():
-        w.write(f)
-    w.close()
+    path = _recorded(tmp_path / "c.tlog")
     s = Session.open(parse_url(str(path)), latest_only=False)
     s.connect(timeout_s=1.0)
     first = s.poll_state()  # non-blocking, but it does read what is queued

@@ -7,14 +7,12 @@ the link: the Pixhawk sending to the client (``--mavlink udpout``, the SIL's) an
 from __future__ import annotations
 
 import json
-import os
 import signal
-import socket
-import threading
 
 import pytest
 from pymavlink.dialects.v20 import common as mavlink
 
+from tests.mavio.spoofer import Spoofer
 from tests.plant.mav_peer import start_plant, stop_plant
 from unicontrol_offboard.link import Session
 
@@ -22,35 +20,15 @@ M = mavlink
 IDLE = [0.0] * 4
 
 
-class Spoofer(threading.Thread):
-    """Another local process writing to ``target`` every 2 ms: garbage, and valid MAVLink 2 frames from
-    system 255 (a GCS HEARTBEAT, a forced disarm, DO_SET_MODE AUTO.LOITER)."""
-
-    def __init__(self, target):
-        super().__init__(daemon=True)
-        self.target, self.sent = target, 0
-        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
-        self.sock.bind(("127.0.0.1", 0))
-        mav = M.MAVLink(None, 255, 190)
-        self.datagrams = [
-            b"\x00garbage\xfd\x02\x00", os.urandom(64),
-            M.MAVLink_heartbeat_message(M.MAV_TYPE_GCS, M.MAV_AUTOPILOT_INVALID, 0, 0, 4, 3).pack(mav),
-            M.MAVLink_command_long_message(1, 1, M.MAV_CMD_COMPONENT_ARM_DISARM, 0, 0, 21196, 0, 0, 0, 0, 0).pack(mav),
-            M.MAVLink_command_long_message(1, 1, M.MAV_CMD_DO_SET_MODE, 0, 1, 4, 3, 0, 0, 0, 0).pack(mav),
-        ]
-        self._done = threading.Event()
-
-    def run(self):
-        while not self._done.wait(0.002):
-            for d in self.datagrams:
-                self.sock.sendto(d, self.target)
-                self.sent += 1
-
-    def stop(self):
-        if self.is_alive():
-            self._done.set()
-            self.join(timeout=5)
-        self.sock.close()
+def _spoofer(target) -> Spoofer:
+    """Garbage, and valid MAVLink 2 frames from system 255: a GCS HEARTBEAT, a forced disarm, DO_SET_MODE
+    AUTO.LOITER."""
+    mav = M.MAVLink(None, 255, 190)
+    return Spoofer(target, [
+        M.MAVLink_heartbeat_message(M.MAV_TYPE_GCS, M.MAV_AUTOPILOT_INVALID, 0, 0, 4, 3).pack(mav),
+        M.MAVLink_command_long_message(1, 1, M.MAV_CMD_COMPONENT_ARM_DISARM, 0, 0, 21196, 0, 0, 0, 0, 0).pack(mav),
+        M.MAVLink_command_long_message(1, 1, M.MAV_CMD_DO_SET_MODE, 0, 1, 4, 3, 0, 0, 0, 0).pack(mav),
+    ])
 
 
 def _plant(url):
@@ -65,7 +43,7 @@ def test_a_local_spoofer_neither_steals_the_link_nor_reaches_the_pixhawk(pixhawk
     else:  # the Pixhawk listens; the offboard computer's first frame makes it the partner
         proc, ready = _plant("udpin:127.0.0.1:0")
         session = Session.open(f"udpout:127.0.0.1:{ready['mavlink_local_port']}")
-    spoofer = Spoofer(("127.0.0.1", int(ready["mavlink_local_port"])))
+    spoofer = _spoofer(("127.0.0.1", int(ready["mavlink_local_port"])))
     try:
         with session:
             session.connect(timeout_s=20.0)
