@@ -66,9 +66,7 @@ class SerialTransport(Transport):
 
     def _read_once(self) -> bytes:
         try:
-            data = os.read(self.fd, _CHUNK)
-            self.stats.bytes_in += len(data)
-            return data
+            return os.read(self.fd, _CHUNK)
         except BlockingIOError:
             return b""
         except OSError as exc:
@@ -90,7 +88,6 @@ class SerialTransport(Transport):
             try:
                 n = os.write(self.fd, view)
                 view = view[n:]
-                self.stats.bytes_out += n
             except BlockingIOError:
                 remaining = deadline - time.monotonic()
                 if remaining <= 0.0:

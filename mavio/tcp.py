@@ -50,7 +50,6 @@ class TcpTransport(SocketTransport):
             raise TransportError(f"{self.url.text}: {exc}") from exc
         if not data:
             raise TransportError(f"{self.url.text}: connection closed by the peer")
-        self.stats.bytes_in += len(data)
         return data
 
     def write(self, data: bytes) -> None:
@@ -61,7 +60,6 @@ class TcpTransport(SocketTransport):
         if not sent:
             self.stats.dropped_writes += 1
             raise TransportError(f"{self.url.text}: send timed out (peer not reading)")
-        self.stats.bytes_out += len(data)
 
 
 class TcpServerTransport(SocketTransport):
@@ -141,7 +139,6 @@ class TcpServerTransport(SocketTransport):
         if not data:  # orderly shutdown or a broken connection: listen again
             self._drop()
             return b""
-        self.stats.bytes_in += len(data)
         return data
 
     def write(self, data: bytes) -> None:
@@ -153,9 +150,7 @@ class TcpServerTransport(SocketTransport):
         except OSError:
             sent = False
             self._drop()
-        if sent:
-            self.stats.bytes_out += len(data)
-        else:
+        if not sent:
             self.stats.dropped_writes += 1
 
     def describe(self) -> str:

@@ -106,12 +106,10 @@ class TlogReplayTransport(Transport):
                     return b""
                 time.sleep(wait)
         self._next += 1
-        self.stats.bytes_in += len(frame)
         return frame
 
     def write(self, data: bytes) -> None:
         self.written.append(bytes(data))
-        self.stats.bytes_out += len(data)
 
     def describe(self) -> str:
         return f"{self.url} ({len(self._records)} frames)"

@@ -34,10 +34,9 @@ MAX_READ = 65535  # bytes per read: the largest UDP datagram
 
 @dataclass
 class TransportStats:
-    """What a transport counts (all monotonic)."""
+    """What a transport counts (all monotonic): the events a caller may want to see. Bytes and frames are
+    counted above it (the parser's :class:`~.framing.FrameStats`, a session's own counters)."""
 
-    bytes_in: int = 0
-    bytes_out: int = 0
     dropped_writes: int = 0  # writes that could not be delivered (no peer yet, buffer full, send error)
     foreign_datagrams: int = 0  # UDP: datagrams not from the partner, dropped (see udp.py)
     partners: int = 0  # UDP: partners latched (the first one, and each one that replaced a silent one)

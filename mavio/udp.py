@@ -40,6 +40,8 @@ from .framing import starts_with_frame
 from .transport import MAX_READ, SocketTransport, is_loopback, resolve, spin_yield, wait_readable
 from .url import LinkUrl
 
+MAX_DROPS = 64  # foreign datagrams dropped per read before it returns (as if nothing had come)
+
 
 class UdpTransport(SocketTransport):
     """UDP with one partner (module docstring): ``udpin`` latches it, ``udpout`` is pinned to it."""
@@ -107,18 +109,35 @@ class UdpTransport(SocketTransport):
         return b"" if data is None else data
 
     def _recv(self) -> bytes | None:
-        """One datagram from the partner, or None (nothing queued, an ICMP error, or a dropped datagram)."""
+        """The next datagram from the partner, or None (nothing queued, an ICMP error)."""
         try:
             data, addr = self.sock.recvfrom(MAX_READ, socket.MSG_DONTWAIT)
-        except OSError:  # nothing queued (BlockingIOError), or e.g. an ICMP port unreachable reported on the socket
+        except OSError:  # nothing queued (BlockingIOError), or e.g. an ICMP port unreachable on the socket
             return None
-        if addr != self.peer and not self._take_over(addr, data):
-            self.stats.foreign_datagrams += 1
-            return None
+        if addr != self.peer:
+            return self._not_from_partner(data, addr)
         if not self._pinned:
             self._heard_s = time.monotonic()
-        self.stats.bytes_in += len(data)
         return data
+
+    def _not_from_partner(self, data, addr) -> bytes | None:
+        """Take the sender as the partner (:meth:`_take_over`), or drop the datagram and read on to the next
+        one from the partner — at most ``MAX_DROPS`` dropped per read, so that a flood cannot hold the reader."""
+        for _ in range(MAX_DROPS):
+            if self._take_over(addr, data):
+                return data
+            self.stats.foreign_datagrams += 1
+            if not self._poller.poll(0):
+                return None
+            try:
+                data, addr = self.sock.recvfrom(MAX_READ, socket.MSG_DONTWAIT)
+            except OSError:
+                return None
+            if addr == self.peer:
+                if not self._pinned:
+                    self._heard_s = time.monotonic()
+                return data
+        return None
 
     def _take_over(self, addr, data) -> bool:
         """A datagram from an address that is not the partner's: may its sender become the partner?"""
@@ -127,6 +146,7 @@ class UdpTransport(SocketTransport):
         if not starts_with_frame(data):
             return False
         self._set_peer(addr)
+        self._heard_s = time.monotonic()
         self.stats.partners += 1
         return True
 
@@ -136,7 +156,6 @@ class UdpTransport(SocketTransport):
             return
         try:
             self.sock.sendto(data, self.peer)
-            self.stats.bytes_out += len(data)
         except OSError:
             self.stats.dropped_writes += 1
 

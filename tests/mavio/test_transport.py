@@ -44,7 +44,7 @@ def test_udp_listen_replies_to_sender():
         assert t.connected and t.peer == peer.getsockname()
         t.write(b"reply")
         assert peer.recvfrom(100)[0] == b"reply"
-        assert t.stats.bytes_in == len(one) + len(two) and t.stats.bytes_out == 5
+        assert t.stats.foreign_datagrams == 0 and t.stats.partners == 1
         peer.close()
 
 

@@ -57,6 +57,11 @@ def test_garbage_never_makes_a_partner_a_valid_frame_does_and_others_cannot_stea
         assert t.peer == a.getsockname() and t.stats.foreign_datagrams == 6 and t.stats.partners == 1
         t.write(b"to the partner")
         assert a.recvfrom(100)[0] == b"to the partner"
+        for _ in range(3):
+            b.sendto(frame(), addr)
+        a.sendto(b"behind them", addr)
+        time.sleep(0.05)
+        assert t.read(0.0) == b"behind them"  # one read: the dropped ones do not hide the partner's datagram
         a.close()
         b.close()
 
