@@ -112,7 +112,7 @@ def constructor(cls):
             f"    m = new(cls)\n"
             f"    m.__dict__ = {{'_header': header, '_msgbuf': bytearray(), {consts}, {fields}}}\n"
             f"    return m\n")
-    env = {"cls": cls, "new": object.__new__, "base": base, "header": proto._header}
+    env = {"cls": cls, "new": object.__new__, "base": base, "header": proto.get_header()}
     exec(code, env)  # noqa: S102 - code built from pymavlink metadata only
     return env["make"]
 
