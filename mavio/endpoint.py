@@ -49,10 +49,15 @@ class Endpoint:
         return self.transport.fileno()
 
     def _read(self) -> list:
-        out: list = []
-        read, feed, datagram = self.transport.read, self.parser.feed, self.transport.datagram
-        for _ in range(MAX_READS):
-            data = read(0.0)
+        """Decode what the transport has now (at most ``MAX_READS`` reads); the first read is the fast path."""
+        transport = self.transport
+        data = transport.read(0.0)
+        if not data:
+            return []
+        feed, datagram = self.parser.feed, transport.datagram
+        out = feed(data, datagram)  # a new list: ours to extend
+        for _ in range(MAX_READS - 1):
+            data = transport.read(0.0)
             if not data:
                 break
             out += feed(data, datagram)
@@ -69,11 +74,14 @@ class Endpoint:
     def next_message(self):
         """One message at a time (keeps the rest for the next call); None if nothing is there."""
         pending = self._pending
-        if not pending:
-            pending.extend(self._read())
-            if not pending:
-                return None
-        return pending.popleft()
+        if pending:
+            return pending.popleft()
+        msgs = self._read()
+        if not msgs:
+            return None
+        if len(msgs) > 1:
+            pending.extend(msgs[1:])
+        return msgs[0]
 
     def describe(self) -> str:
         return self.transport.describe()
