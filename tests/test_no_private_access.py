@@ -12,7 +12,7 @@ import ast
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("unicontrol_offboard", "plant", "mavcodec", "mavio", "px4dds", "simspec", "unicontrol_data")  # the missing ones are skipped
+PACKAGES = ("unicontrol_offboard", "plant", "mavio", "px4dds", "simspec", "unicontrol_data")  # the missing ones are skipped
 
 # Library APIs whose public names begin with an underscore. Keep this very short.
 LIBRARY_API = {
@@ -26,9 +26,6 @@ LIBRARY_API = {
 # are removing them on their branches (issue 12). The lead empties this list when merging; a reach-in not
 # listed here fails the test. Keyed by (file, expression), so moving lines does not matter.
 TEMPORARY_REACH_INS = {
-    # mavio/ move (the byte layer): pymavlink has public get_msgbuf() / get_header()
-    ("unicontrol_offboard/link/framing.py", "msg._msgbuf"),
-    ("mavcodec/__init__.py", "proto._header"),
 }
 
 

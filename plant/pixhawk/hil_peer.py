@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from mavcodec import constructor
+from mavio.codec import constructor
 from plant.pixhawk.estimator import TruthSample
 from plant.pixhawk.mav_modes import base_mode
 

@@ -64,14 +64,12 @@ class PixhawkStats:
     links: tuple = ()
 
     def bad_frames_total(self) -> int:
-        return sum(l.stats.bad_frames + l.stats.unknown_id for l in self.links) & 0xFFFF
+        return sum(l.stats.bad_frames + l.stats.unknown_ids for l in self.links) & 0xFFFF
 
     def as_dict(self) -> dict:
         d = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "links"}
         for i, l in enumerate(self.links):
-            s = l.stats
-            d[f"link{i}"] = {"received": s.received, "bad_crc": s.bad_crc, "truncated": s.truncated,
-                             "unknown_id": s.unknown_id, "decode_errors": s.decode_errors}
+            d[f"link{i}"] = {**l.stats.as_dict(), **l.transport.stats.as_dict()}
         return d
 
 

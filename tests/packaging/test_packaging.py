@@ -18,7 +18,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-CODE = ("unicontrol_offboard", "plant", "mavcodec", "mavio", "px4dds", "simspec", "unicontrol_data")
+CODE = ("unicontrol_offboard", "plant", "mavio", "px4dds", "simspec", "unicontrol_data")
 
 
 def _listed() -> set[str]:

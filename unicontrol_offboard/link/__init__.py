@@ -1,10 +1,12 @@
-"""The offboard computer's MAVLink link (pymavlink): URLs, byte transports, tlogs and the session.
+"""The offboard computer's vehicle links: MAVLink (pymavlink) over a :mod:`mavio` transport, and uXRCE-DDS
+(:mod:`.dds`, PX4 v1.15+).
 
-Transports move bytes (:mod:`.transport`, :mod:`.serial_tty`, :mod:`.tlog`); one :class:`Session` speaks
-the protocol, a facade over parts that own their state (:mod:`.session`: :mod:`.core`, :mod:`.commands`,
-:mod:`.telemetry`, :mod:`.actuators`, :mod:`.texts`, :mod:`.action`, :mod:`.offboard`); :mod:`.state` turns
-state messages into the controller's ``State``. :mod:`.interface` is what a flight needs from any vehicle
-link (:class:`VehicleLink`), MAVLink or not. See ``README.md`` in this directory.
+URLs, transports, frame parsing, tlogs and the codec are :mod:`mavio`'s (shared with the plant). Here one
+:class:`Session` speaks MAVLink, a facade over parts that own their state (:mod:`.session`: :mod:`.core`,
+:mod:`.commands`, :mod:`.telemetry`, :mod:`.actuators`, :mod:`.texts`, :mod:`.action`, :mod:`.offboard`);
+:mod:`.state` turns state messages into the controller's ``State``. :mod:`.interface` is what a flight needs
+from any vehicle link (:class:`VehicleLink`); :mod:`.factory` opens the one a URL names. See ``README.md`` in
+this directory.
 """
 
 from .errors import (
@@ -17,19 +19,14 @@ from .errors import (
     TransportError,
     VehicleTimeout,
 )
-from .framing import LinkStats
 from .interface import LinkCounters, StateEvent, VehicleLink, VehicleText, VehicleView
 from .px4 import VehicleStatus
 from .session import DEFAULT_COMPONENT_ID, DEFAULT_SYSTEM_ID, Session
 from .state import StateAssembler
-from .tlog import TlogReplayTransport, TlogWriter, iter_tlog
-from .transport import TcpTransport, Transport, UdpTransport, open_transport
-from .url import LinkUrl, parse_url
+from .stats import LinkStats
 
 __all__ = [
     "CommandDenied", "CommandTimeout", "ConfirmationTimeout", "LinkError", "LinkUrlError", "StreamError",
     "TransportError", "VehicleTimeout", "LinkStats", "VehicleStatus", "Session", "StateEvent", "VehicleLink",
-    "VehicleText", "VehicleView", "LinkCounters",
-    "DEFAULT_SYSTEM_ID", "DEFAULT_COMPONENT_ID", "StateAssembler", "TlogReplayTransport", "TlogWriter",
-    "iter_tlog", "TcpTransport", "Transport", "UdpTransport", "open_transport", "LinkUrl", "parse_url",
+    "VehicleText", "VehicleView", "LinkCounters", "DEFAULT_SYSTEM_ID", "DEFAULT_COMPONENT_ID", "StateAssembler",
 ]

@@ -23,7 +23,7 @@ from typing import Protocol, Sequence
 
 from pymavlink.dialects.v20 import common as mavlink
 
-from mavcodec import constructor
+from mavio.codec import constructor
 from .errors import LinkError
 from .interface import StateEvent
 

@@ -3,7 +3,8 @@
 from pymavlink import mavutil
 from pymavlink.dialects.v20 import common as mavlink
 
-from unicontrol_offboard.link import Session, TlogWriter, iter_tlog, open_transport, parse_url
+from mavio import TlogWriter, TransportError, iter_tlog, open_transport, parse_url
+from unicontrol_offboard.link import Session
 
 TX = mavlink.MAVLink(None, srcSystem=1, srcComponent=1)
 NAN21 = [float("nan")] + [0.0] * 20
@@ -32,12 +33,17 @@ def test_written_tlog_reads_in_pymavlink(tmp_path):
     assert [t for t, _ in iter_tlog(path)][:2] == [t0, t0 + 1000]
 
 
-def test_replay_transport_drives_a_session(tmp_path):
-    path = tmp_path / "b.tlog"
+def _recorded(path):
+    """A tlog of ``_frames()``, stamped now."""
     w = TlogWriter(path)
     for f in _frames():
         w.write(f)
     w.close()
+    return path
+
+
+def test_replay_transport_drives_a_session(tmp_path):
+    path = _recorded(tmp_path / "b.tlog")
     t = open_transport(f"tlog:{path}")
     s = Session(t)
     s.connect(timeout_s=1.0)
@@ -53,11 +59,7 @@ def test_replay_transport_drives_a_session(tmp_path):
 
 
 def test_replay_every_state_with_latest_only_off(tmp_path):
-    path = tmp_path / "c.tlog"
-    w = TlogWriter(path)
-    for f in _frames():
-        w.write(f)
-    w.close()
+    path = _recorded(tmp_path / "c.tlog")
     s = Session.open(parse_url(str(path)), latest_only=False)
     s.connect(timeout_s=1.0)
     first = s.poll_state()  # non-blocking, but it does read what is queued
@@ -70,7 +72,6 @@ def test_replay_every_state_with_latest_only_off(tmp_path):
 
 
 def test_unwritable_tlog_is_a_typed_error(tmp_path):
-    from unicontrol_offboard.link import TransportError
     import pytest
     with pytest.raises(TransportError, match="cannot open tlog"):
         Session.open("udp://127.0.0.1:0", tlog=str(tmp_path / "no-such-dir" / "x.tlog"))
