@@ -12,13 +12,35 @@ This package imports neither ``unicontrol_offboard`` nor ``plant``: both read it
 
 from __future__ import annotations
 
+import importlib.util
+import sys
 from importlib import resources
 from pathlib import Path
 
 _CHECKOUT = Path(__file__).resolve().parent.parent
-if (_CHECKOUT / "airframes" / "__init__.py").is_file() and (_CHECKOUT / "pyproject.toml").is_file():
-    # a source checkout: the data folders are the repository's, beside this package (see the docstring)
-    __path__.append(str(_CHECKOUT))  # noqa: F821 - a package's own __path__
+_FOLDERS = ("airframes", "missions")
+
+
+def _bind_checkout_folders() -> None:
+    """In a source checkout, make ``unicontrol_data.airframes`` / ``.missions`` the repository's own folders
+    (in a wheel they are real sub-packages here, and this does nothing)."""
+    here = Path(__file__).resolve().parent
+    for name in _FOLDERS:
+        folder = _CHECKOUT / name
+        if (here / name).is_dir() or not (folder / "__init__.py").is_file():
+            continue
+        full = f"{__name__}.{name}"
+        if full in sys.modules:
+            continue
+        spec = importlib.util.spec_from_file_location(full, folder / "__init__.py",
+                                                      submodule_search_locations=[str(folder)])
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[full] = module
+        spec.loader.exec_module(module)
+
+
+if (_CHECKOUT / "pyproject.toml").is_file():
+    _bind_checkout_folders()
 
 
 def _folder(package: str) -> Path:
