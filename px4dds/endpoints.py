@@ -27,7 +27,7 @@ class BridgeSide:
     topics: dict
 
 
-def _open(participant, message_set, namespace, write_dir, in_depth) -> BridgeSide:
+def _open(participant, message_set, namespace, write_dir, in_depth, depths=None) -> BridgeSide:
     side = BridgeSide(message_set, namespace, {}, {}, {})
     for key, spec in message_set.topics.items():
         name = spec_topic_name(spec, namespace)
@@ -37,8 +37,9 @@ def _open(participant, message_set, namespace, write_dir, in_depth) -> BridgeSid
             wqos = qos.px4_out_writer_qos() if write_dir == OUT else qos.offboard_in_writer_qos()
             side.writers[key] = DataWriter(participant, topic, qos=wqos)
         else:
-            rqos = (qos.px4_in_reader_qos(in_depth) if write_dir == OUT
-                    else qos.offboard_out_reader_qos(in_depth))
+            depth = (depths or {}).get(key, in_depth)
+            rqos = (qos.px4_in_reader_qos(depth) if write_dir == OUT
+                    else qos.offboard_out_reader_qos(depth))
             side.readers[key] = DataReader(participant, topic, qos=rqos)
     return side
 
@@ -50,6 +51,8 @@ def px4_side(participant: DomainParticipant, message_set: MessageSet,
 
 
 def offboard_side(participant: DomainParticipant, message_set: MessageSet,
-                  namespace: str | None = None, reader_depth: int = 1) -> BridgeSide:
-    """Writers for fmu/in, readers for fmu/out, as an offboard computer creates them."""
-    return _open(participant, message_set, namespace, IN, reader_depth)
+                  namespace: str | None = None, reader_depth: int = 1,
+                  depths: dict | None = None) -> BridgeSide:
+    """Writers for fmu/in, readers for fmu/out, as an offboard computer creates them
+    (``depths``: a history depth per topic base name, overriding ``reader_depth``)."""
+    return _open(participant, message_set, namespace, IN, reader_depth, depths)

@@ -110,7 +110,8 @@ def _check_set(message_set: MessageSet, namespace, outs, ins) -> list[str]:
         seen = (outs if spec.direction == "out" else ins).get(spec.key, [])
         want = spec_topic_name(spec, namespace)
         if not seen:
-            problems.append(f"{want}: not on the domain")
+            if not spec.optional:
+                problems.append(f"{want}: not on the domain")
             continue
         for version, ep in seen:
             if version != spec.version:

@@ -211,3 +211,25 @@ class VehicleControlMode(IdlStruct, typename=dds_type_name("VehicleControlMode")
     flag_control_allocation_enabled: bool = False
     flag_control_termination_enabled: bool = False
     source_id: uint8 = 0
+
+
+@dataclass
+@final
+class VehicleLandDetected(IdlStruct, typename=dds_type_name("VehicleLandDetected")):
+    """The land detector's state (topic vehicle_land_detected, unversioned; MESSAGE_VERSION 0 from
+    v1.16). Same 12 flags in v1.14 … release/1.18 (docs.px4.io/v1.14, /v1.15, /v1.18 msg_docs);
+    bridged at 5 Hz by dds_topics.yaml (docs.px4.io/v1.17 and main middleware/dds_topics)."""
+
+    timestamp: uint64 = 0
+    freefall: bool = False
+    ground_contact: bool = False
+    maybe_landed: bool = False
+    landed: bool = False
+    in_ground_effect: bool = False
+    in_descend: bool = False
+    has_low_throttle: bool = False
+    vertical_movement: bool = False
+    horizontal_movement: bool = False
+    rotational_movement: bool = False
+    close_to_ground_or_skipped_check: bool = False
+    at_rest: bool = False

@@ -24,7 +24,8 @@ IN, OUT = "in", "out"
 class TopicSpec:
     """One bridged topic: base name (e.g. 'vehicle_status'), direction seen from PX4, the uORB
     message, its MESSAGE_VERSION and the IDL struct. layout_verified=False marks structs that
-    only stand in (the 1.14 marker) and must not be used to fly."""
+    only stand in (the 1.14 marker) and must not be used to fly. optional=True: a vehicle may
+    leave it out (detection does not require it; the link does without it)."""
 
     key: str
     direction: str
@@ -32,6 +33,7 @@ class TopicSpec:
     version: int
     idl: type
     layout_verified: bool = True
+    optional: bool = False
 
 
 @dataclass(frozen=True)
@@ -78,6 +80,9 @@ _IN_COMMON = [
 _OUT_COMMON = [
     ("vehicle_odometry", OUT, "VehicleOdometry", 0, m.VehicleOdometry),
     ("vehicle_control_mode", OUT, "VehicleControlMode", 0, m.VehicleControlMode),
+    # the landed state: bridged by every release's dds_topics.yaml, optional so that a vehicle
+    # without it is still detected (the link then treats "landed" as unknown)
+    ("vehicle_land_detected", OUT, "VehicleLandDetected", 0, m.VehicleLandDetected, True, True),
 ]
 
 V1_15 = _set("1.15", ("v1.15.0", "v1.15.1", "v1.15.2", "v1.15.3", "v1.15.4"), _IN_COMMON + _OUT_COMMON + [

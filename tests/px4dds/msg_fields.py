@@ -104,6 +104,19 @@ bool flag_control_rates_enabled
 bool flag_control_allocation_enabled
 bool flag_control_termination_enabled
 uint8 source_id""",
+    "VehicleLandDetected": """uint64 timestamp
+bool freefall
+bool ground_contact
+bool maybe_landed
+bool landed
+bool in_ground_effect
+bool in_descend
+bool has_low_throttle
+bool vertical_movement
+bool horizontal_movement
+bool rotational_movement
+bool close_to_ground_or_skipped_check
+bool at_rest""",
 }
 
 _STATUS_HEAD = """uint64 timestamp
@@ -164,7 +177,8 @@ for _set in ("1.15", "1.16", "1.18"):
                          ("vehicle_odometry", "VehicleOdometry"),
                          ("vehicle_command", "VehicleCommand"),
                          ("vehicle_command_ack", "VehicleCommandAck"),
-                         ("vehicle_control_mode", "VehicleControlMode")):
+                         ("vehicle_control_mode", "VehicleControlMode"),
+                         ("vehicle_land_detected", "VehicleLandDetected")):
         EXPECTED[(_set, _topic)] = _msg
 EXPECTED.update({("1.15", "actuator_servos"): "ActuatorServos8",
                  ("1.16", "actuator_servos"): "ActuatorServos8",

@@ -33,6 +33,7 @@ def test_v1_18_names():
         "actuator_servos": "rt/uav_3/fmu/in/actuator_servos_v1",
         "vehicle_odometry": "rt/uav_3/fmu/out/vehicle_odometry",
         "vehicle_control_mode": "rt/uav_3/fmu/out/vehicle_control_mode",
+        "vehicle_land_detected": "rt/uav_3/fmu/out/vehicle_land_detected",
         "vehicle_status": "rt/uav_3/fmu/out/vehicle_status_v4",
         "vehicle_command_ack": "rt/uav_3/fmu/out/vehicle_command_ack_v1",
     }
