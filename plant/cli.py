@@ -11,6 +11,14 @@ software Pixhawk.
 ``--mode hil``: the simulator for a real PX4, ``--hil tcp:HOST:4560`` (TCP server, PX4 connects;
 lockstep when PX4 asks for it) or ``--hil serial:DEVICE:BAUD`` (HITL, real time).
 
+``--dds``: the software Pixhawk is a PX4 v1.15+ towards the offboard process over uXRCE-DDS instead of MAVLink
+(plant/pixhawk/dds/: PX4's topics, types and QoS of ``--px4 1.15|1.16|1.17|1.18`` — default 1.16, the newest
+stable —, or ``--px4 1.14``, a vehicle without actuator_motors for the offboard side's refusal), on DDS domain
+``--dds-domain N`` (default 0) under ``--dds-namespace uav_N`` (default none); Cyclone stays on 127.0.0.1
+unless ``--dds-iface ADDRESS|NAME`` names an interface (``--dds-peer ADDRESS``: unicast discovery peers).
+Lockstep as over MAVLink: one period per ActuatorMotors (thrust_and_torque: VehicleTorqueSetpoint). A
+``--gcs`` MAVLink link may stay. READY then says ``dds_domain=N dds_namespace=NS px4=1.16 dds_iface=...``.
+
 ``--set NAME=VALUE`` sets a software-Pixhawk parameter when NAME is one (e.g. ``COM_OF_LOSS_T``,
 ``EST_POS_NE_SD``; see plant/pixhawk/params.py), otherwise a plant parameter (model mismatch,
 sensor knobs: plant/physics/params.py, plant/sensors/models.py).
@@ -89,6 +97,14 @@ def _parser() -> argparse.ArgumentParser:
                    help="hil mode: a PX4 that reconnects flies on from where the last one left the vehicle "
                         "(default: the plant starts over at its initial condition)")
     p.add_argument("--sysid", type=int, default=1)
+    d = p.add_argument_group("uXRCE-DDS (pixhawk mode)")
+    d.add_argument("--dds", action="store_true", help="speak PX4 v1.15+'s uXRCE-DDS to the offboard process")
+    d.add_argument("--dds-domain", default=None, metavar="N", help="DDS domain id 0..232 (default 0)")
+    d.add_argument("--dds-namespace", default=None, metavar="NS", help="topic namespace, e.g. uav_1")
+    d.add_argument("--px4", default=None, metavar="VERSION",
+                   help="PX4 message set: 1.15, 1.16 (default), 1.17, 1.18/main, or 1.14 (no actuator topics)")
+    d.add_argument("--dds-iface", default=None, metavar="IFACE", help="network interface (default loopback)")
+    d.add_argument("--dds-peer", action="append", default=[], metavar="ADDR", help="unicast discovery peer")
     p.add_argument("--duration", type=float, default=None, help="stop after this much simulation time [s]")
     p.add_argument("--ready-file", default=None)
     p.add_argument("--quiet", action="store_true")
@@ -116,6 +132,34 @@ def _split_sets(items):
             raise ValueError(f"--set {name}: read-only parameter{hint}")
         (params if name in PARAM_NAMES else plant_sets)[name] = _value(value)
     return params, plant_sets
+
+
+def _dds_config(args):
+    """The DdsConfig of ``--dds ...``, None without ``--dds``; ValueError naming the option otherwise."""
+    given = [f"--{n.replace('_', '-')}" for n in ("dds_domain", "dds_namespace", "px4", "dds_iface")
+             if getattr(args, n) is not None] + (["--dds-peer"] if args.dds_peer else [])
+    if not args.dds:
+        if given:
+            raise ValueError(f"{given[0]} needs --dds")
+        return None
+    if args.mode != "pixhawk":
+        raise ValueError("--dds: only in --mode pixhawk (in hil mode PX4 itself speaks to the offboard process)")
+    from px4dds.config import ConfigError, check_domain_id
+    from px4dds.topics import TopicNameError, check_namespace
+    from px4dds.version import VersionError, parse_px4_version
+    from plant.pixhawk.dds import DdsConfig
+    try:
+        domain = check_domain_id(int(args.dds_domain)) if args.dds_domain is not None else 0
+    except (ValueError, ConfigError) as e:
+        raise ValueError(f"--dds-domain {args.dds_domain!r}: {e}") from None
+    for opt, check in (("--dds-namespace", lambda: check_namespace(args.dds_namespace)),
+                       ("--px4", lambda: parse_px4_version(args.px4))):
+        try:
+            check()
+        except (TopicNameError, VersionError) as e:
+            raise ValueError(f"{opt}: {e}") from None
+    return DdsConfig(parse_px4_version(args.px4), domain, check_namespace(args.dds_namespace), args.dds_iface,
+                     tuple(args.dds_peer) or ("127.0.0.1",))
 
 
 def _home(text: str) -> tuple[float, float, float]:
@@ -152,6 +196,7 @@ def main(argv=None) -> int:
     try:
         params, plant_sets = _split_sets(args.sets)
         lat, lon, alt = _home(args.home)
+        dds = _dds_config(args)
     except ValueError as e:
         print(f"unicontrol-plant: {e}", file=sys.stderr)
         return 2
@@ -175,7 +220,7 @@ def main(argv=None) -> int:
     try:
         if args.mode == "hil":
             return _run_hil(args, plant, stop, log)
-        return _run_pixhawk(args, plant, cfg, params, stop, log)
+        return _run_pixhawk(args, plant, cfg, params, stop, log, dds)
     except TransportError as e:
         print(f"unicontrol-plant: {e}", file=sys.stderr)
         return 2
@@ -195,14 +240,25 @@ def _status_writer(quiet: bool):
     return write
 
 
-def _run_pixhawk(args, plant, cfg, params, stop, log) -> int:
+def _run_pixhawk(args, plant, cfg, params, stop, log, dds=None) -> int:
     from plant.pixhawk.runner import build_software_pixhawk
     gcs = None if args.gcs.lower() == "none" else args.gcs
     exchange_steps = max(1, int(round(args.exchange_ms * args.physics_hz / 1000.0)))
-    loop = build_software_pixhawk(plant, cfg, mavlink_url=args.mavlink, gcs_url=gcs, lockstep=args.lockstep,
-                                  params=params, frozen_start=args.frozen_start, system_id=args.sysid, log=log,
-                                  exchange_steps=exchange_steps)
+    dds_errors = ()
+    if dds is not None:
+        from cyclonedds.core import DDSException
+        dds_errors = (DDSException,)
+    try:
+        loop = build_software_pixhawk(plant, cfg, mavlink_url=args.mavlink, gcs_url=gcs, lockstep=args.lockstep,
+                                      params=params, frozen_start=args.frozen_start, system_id=args.sysid, log=log,
+                                      exchange_steps=exchange_steps, dds=dds)
+    except dds_errors as e:  # the domain / interface could not be used
+        print(f"unicontrol-plant: --dds on domain {dds.domain} (--dds-iface {dds.interface or '127.0.0.1'}): {e}",
+              file=sys.stderr)
+        return 2
     fields = {"mode": "pixhawk", "airframe": args.airframe}
+    if loop.px.dds is not None:
+        fields.update(loop.px.dds.describe())
     for name, link in loop.px.links.items():
         fields[name if name == "gcs" else "mavlink"] = link.transport.url
         fields[("gcs" if name == "gcs" else "mavlink") + "_local_port"] = getattr(link.transport, "local_port", "")
@@ -214,15 +270,18 @@ def _run_pixhawk(args, plant, cfg, params, stop, log) -> int:
         px, t = lp.px, lp.plant.time_us / 1e6
         tr = lp.plant.truth
         bad = sum(l.stats.bad_frames + l.stats.unknown_id for l in lp.links)
+        sp = px.stats.setpoints if px.dds is None else px.dds.stats.motors + px.dds.stats.torque_setpoints
         write(f"t={t:8.2f}s x{t / max(1e-9, time.monotonic() - wall0):5.2f} {lp.mode:8s} {px.mode_name():8s} "
               f"{'ARMED' if px.armed else 'disarmed'} alt={tr.alt_msl_m - cfg.home_alt_m:7.2f}m "
-              f"sp={px.stats.setpoints} bad={bad} fs={px.stats.failsafes}")
+              f"sp={sp} bad={bad} fs={px.stats.failsafes}")
     try:
         loop.run(stop, max_sim_s=args.duration, status=status)
     finally:
         stats = loop.px.stats.as_dict()
         stats.update(sim_time_s=loop.plant.time_us / 1e6, lockstep_periods=loop.lockstep_periods,
                      lockstep_fallbacks=loop.fallbacks, hil_lockstep_timeouts=loop.bridge.stats.lockstep_timeouts)
+        if loop.px.dds is not None:
+            stats["dds"] = loop.px.dds.stats.as_dict()
         if not args.quiet and sys.stderr.isatty():
             sys.stderr.write("\n")
         try:

@@ -12,7 +12,7 @@ gap longer than COM_OF_LOSS_T (simulation time, checked every :meth:`Commander.t
 failsafe flies the action of COM_OBL_ACT (there is no RC) while OFFBOARD stays selected — 0 Land (default), 1
 Hold, 2 Return (Hold here), 3 Terminate (outputs off, disarmed, cannot re-arm), 4 Lockdown (outputs off, still
 armed), -1 Disabled (the last setpoint stays); which parameter says what is :func:`loss_action_v1_13`, given to
-the commander as ``loss_action`` (a later PX4 reads another parameter, with other values). When the signal comes
+the commander as ``loss_action`` (PX4 v1.14+ reads COM_OBL_RC_ACT: :func:`loss_action_v1_16`). When the signal comes
 back the vehicle flies OFFBOARD again (not after Terminate); selecting another mode ends it. Auto-disarm
 (COM_DISARM_LAND, COM_DISARM_PRFLT), in every mode: landed for COM_DISARM_LAND s after having taken off, or not
 taken off COM_DISARM_PRFLT s after arming.
@@ -71,7 +71,7 @@ class OffboardLost:
     action: str
 
 
-LOSS_ACTIONS = ("Land", "Hold", "Terminate", "Lockdown")  # what an offboard-loss failsafe can do here
+LOSS_ACTIONS = ("Land", "Hold", "Terminate", "Lockdown", "Disarm")  # what an offboard-loss failsafe can do here
 _V1_13 = {OBL_DISABLED: None, OBL_HOLD: "Hold", OBL_RETURN: "Hold", OBL_TERMINATE: "Terminate",
           OBL_LOCKDOWN: "Lockdown"}
 
@@ -82,16 +82,30 @@ def loss_action_v1_13(params) -> str | None:
     return _V1_13.get(params.get_int("COM_OBL_ACT"), "Land")
 
 
+_V1_16 = {4: "Land", 5: "Hold", 6: "Terminate", 7: "Disarm"}
+
+
+def loss_action_v1_16(params) -> str:
+    """PX4 v1.14 … v1.18 (commander_params.c COM_OBL_RC_ACT, default 0; failsafe.cpp fromOffboardLossActParam and
+    checkModeFallback): 0 Position, 1 Altitude, 2 Stabilized — without RC none can run, and the mode fallback ends
+    in Return —, 3 Return (Hold here, as for v1.13), 4 Land, 5 Hold, 6 Terminate, 7 Disarm. No delay
+    (COM_FAIL_ACT_T applies to user-takeover-Auto actions only; the mode fallback allows takeover always)."""
+    return _V1_16.get(params.get_int("COM_OBL_RC_ACT"), "Hold")
+
+
 class Commander:
     """Arming, the selected and flown modes, the offboard-loss failsafe, termination and auto-disarm.
 
     ``params``: the parameter store (COM_OF_LOSS_T, COM_DISARM_LAND, COM_DISARM_PRFLT, read when needed);
     ``preflight_ok()``: whether arming is possible (an estimate exists); ``loss_action(params)``: the offboard-loss
     action now (one of :data:`LOSS_ACTIONS`, None: disabled); ``in_air``: an air start, armed in Hold and not
-    landed."""
+    landed; ``any_mode_disarmed``: PX4 v1.14+ (UserModeIntention::change) takes any mode while disarmed — OFFBOARD
+    without a signal too, arming then refuses it — and none out of termination."""
 
-    def __init__(self, params, *, preflight_ok, loss_action=loss_action_v1_13, in_air: bool = False):
+    def __init__(self, params, *, preflight_ok, loss_action=loss_action_v1_13, in_air: bool = False,
+                 any_mode_disarmed: bool = False):
         self._params, self._preflight_ok, self._loss_action = params, preflight_ok, loss_action
+        self._any_mode_disarmed = any_mode_disarmed
         self._armed = in_air
         self._mode = "HOLD" if in_air else "MANUAL"
         self._offboard_selected = False
@@ -188,6 +202,8 @@ class Commander:
 
     def select_mode(self, name: str, now_us: int) -> Result:
         """A mode the user selects: it replaces OFFBOARD and any failsafe over it."""
+        if self._any_mode_disarmed and (self._terminated or not self._armed):
+            return self._select_v1_14(name)
         if name == "OFFBOARD" and not self.offboard_stream_ok(now_us):
             self._emit(Text("Switching to Offboard is currently not available", "critical"))
             return Result.TEMPORARILY_REJECTED
@@ -198,6 +214,15 @@ class Commander:
             return Result.DENIED
         self._offboard_selected = name == "OFFBOARD"
         self._failsafe = self._lockdown = False
+        self._fly(name)
+        return Result.ACCEPTED
+
+    def _select_v1_14(self, name: str) -> Result:
+        if name not in MODES:
+            return Result.DENIED
+        if self._terminated:
+            return Result.TEMPORARILY_REJECTED
+        self._offboard_selected, self._failsafe, self._lockdown = name == "OFFBOARD", False, False
         self._fly(name)
         return Result.ACCEPTED
 
@@ -260,6 +285,8 @@ class Commander:
         elif action == "Lockdown":
             self._lockdown = True
             self._emit(StatusChanged())
+        elif action == "Disarm":
+            self._disarm("offboard loss")
         else:
             self._fly("HOLD" if action == "Hold" else "LAND")
 

@@ -39,7 +39,8 @@ PARAMS: tuple[ParamDef, ...] = (
     ParamDef("COM_OBL_ACT", INT32, OBL_LAND, -1, 4,
              "Offboard loss action (no RC): -1 Disabled, 0 Land, 1 Hold, 2 Return (Hold here), 3 Terminate, 4 Lockdown"),
     ParamDef("COM_OBL_RC_ACT", INT32, 0, -1, 7,
-             "Offboard loss action with RC (PX4 values; no RC here, so never used)"),
+             "Offboard loss action, PX4 v1.14+ (the DDS vehicle): 0 Position, 1 Altitude, 2 Stabilized (no RC: "
+             "Return), 3 Return (Hold here), 4 Land, 5 Hold, 6 Terminate, 7 Disarm; unused by the v1.13 vehicle"),
     ParamDef("COM_DISARM_LAND", REAL32, 2.0, -1.0, 20.0, "Disarm this long after landing [s]; <= 0 never"),
     ParamDef("COM_DISARM_PRFLT", REAL32, 10.0, -1.0, 60.0,
              "Disarm this long after arming if not taken off [s]; <= 0 never"),
@@ -47,6 +48,8 @@ PARAMS: tuple[ParamDef, ...] = (
     ParamDef("MAV_SYS_ID", INT32, 1, 1, 250, "MAVLink system id (read at start)"),
     ParamDef("MAV_TYPE", INT32, 2, 0, 50, "MAV_TYPE from the airframe (read only)"),
     ParamDef("MAV_FWDEXTSP", INT32, 1, 0, 1, "Accept SET_ACTUATOR_CONTROL_TARGET in OFFBOARD (PX4 <= 1.13)"),
+    ParamDef("THR_MDL_FAC", REAL32, 0.0, 0.0, 1.0,
+             "Motor thrust curve (PX4 v1.14+ FunctionMotors, the DDS vehicle): thrust = f x^2 + (1-f) x"),
     ParamDef("MAV_ODOM_VFRAME", INT32, 0, 0, 1,
              "ODOMETRY velocity frame: 0 child_frame_id BODY_FRD (body velocity), 1 LOCAL_NED"),
     ParamDef("SIM_LOCKSTEP_DT", REAL32, 5.0, 1.0, 100.0,

@@ -45,6 +45,14 @@ Speed in lockstep (``pipeline``, ``spin_s``):
   sleeping in ``select`` — waking a sleeping process costs ~50 µs on a virtual machine, twice per period.
   The poll yields the core between tries (``sched_yield``): on a busy machine the runnable processes go
   first, so two simulations side by side on two cores do not starve each other.
+
+Over DDS (``pixhawk.dds``, :mod:`plant.pixhawk.dds`): the DDS face replaces the offboard MAVLink link; its
+ActuatorMotors (or, at the thrust_and_torque level, VehicleTorqueSetpoint) samples grant the periods exactly as
+SET_ACTUATOR_CONTROL_TARGET does, their ``timestamp`` giving the period. The spin polls its WaitSet beside the
+links' file descriptors (``ready``, non-blocking); the sleep waits on the WaitSet (Cyclone cannot wait on a file
+descriptor), in slices of 10 ms while MAVLink links (a ground station) are open, whose messages are taken
+between the slices. A face's ``period_done`` (the DDS face's odometry of the period) stands in for its
+``service_streams`` at a period's end.
 """
 
 from __future__ import annotations
@@ -66,6 +74,9 @@ class PixhawkLoop:
                  spin_s: float = 0.002, log=print):
         self.plant, self.bridge, self.px, self.links = plant, bridge, pixhawk, list(links)
         self.face = pixhawk.mavlink  # what the loop needs of a face: handle, streams, keep-alive
+        self.dds = getattr(pixhawk, "dds", None)  # the DDS face (pump, ready, wait), or None
+        self._faces = (self.face,) if self.dds is None else (self.face, self.dds)
+        self._period_done = tuple(getattr(f, "period_done", f.service_streams) for f in self._faces)
         self.lockstep_enabled = lockstep
         self.factor = realtime_factor
         self.wait_s = lockstep_wait_s
@@ -136,12 +147,18 @@ class PixhawkLoop:
                 if msg is None:
                     break
                 if self.face.handle(msg, link) and self.lockstep_enabled:
-                    self._grant(msg)
+                    self._grant(int(msg.time_usec))
                     return True
+        if self.dds is not None:
+            stamp = self.dds.pump(self.lockstep_enabled)
+            if stamp is not None and self.lockstep_enabled:
+                self._grant(stamp)
+                return True
         return False
 
-    def _grant(self, msg) -> None:
-        stamp, period = int(msg.time_usec), 0
+    def _grant(self, stamp: int) -> None:
+        """An actuator message stamped ``stamp`` (µs of its sender's control clock; 0: none) grants a period."""
+        period = 0
         if self._last_stamp_us is not None and stamp > self._last_stamp_us:
             delta = stamp - self._last_stamp_us
             if 1000 <= delta <= 100_000:
@@ -152,7 +169,8 @@ class PixhawkLoop:
         steps = max(1, int(round(period / self.step_us)))
         if not self.engaged:
             if self.frozen_start and not self._ever_engaged:
-                self.face.reset_stream_schedule()
+                for face in self._faces:
+                    face.reset_stream_schedule()
             self.engaged = self._ever_engaged = True
             self.log(f"lockstep: engaged at t={self.plant.time_us / 1e6:.3f} s, "
                      f"{steps * self.step_us / 1000:.1f} ms per actuator message")
@@ -160,10 +178,15 @@ class PixhawkLoop:
         self.budget += steps
         if self.pipeline and self.budget == steps:
             t = self.plant.time_us
-            self.face.service_streams_ahead(t + steps * self.step_us, t + self.step_us)
+            for face in self._faces:
+                face.service_streams_ahead(t + steps * self.step_us, t + self.step_us)
 
     def _wait(self, timeout: float, spin: bool = False) -> None:
         """Sleep until a link has input or ``timeout``; with ``spin``, poll for up to ``spin_s`` first."""
+        dds = self.dds
+        if dds is not None:
+            self._wait_dds(dds, timeout, spin)
+            return
         if spin and self.spin_s > 0 and self._fds and timeout > 0:
             ready, clock, pause = self._poller.poll, time.perf_counter, _yield
             end = clock() + min(timeout, self.spin_s)
@@ -177,13 +200,29 @@ class PixhawkLoop:
         elif timeout > 0:
             time.sleep(timeout)
 
+    def _wait_dds(self, dds, timeout: float, spin: bool) -> None:
+        """As :meth:`_wait`, with the DDS face's WaitSet beside the links (module docstring)."""
+        if timeout <= 0:
+            return
+        fds, poll = self._fds, self._poller.poll
+        if spin and self.spin_s > 0:
+            clock, pause, ready = time.perf_counter, _yield, dds.ready
+            end = clock() + min(timeout, self.spin_s)
+            while clock() < end:
+                if ready() or (fds and poll(0)):
+                    return
+                pause()
+            timeout -= self.spin_s
+        if timeout > 0:
+            dds.wait(min(timeout, 0.01) if fds else timeout)
+
     # ---------------------------------------------------------------- loop
     def run(self, should_stop, max_sim_s: float | None = None, status=None, status_every_s: float = 1.0) -> None:
         """Run until ``should_stop()`` is true (or ``max_sim_s`` of simulation time has passed)."""
         end_us = None if max_sim_s is None else self.plant.time_us + int(max_sim_s * 1e6)
         next_status = time.monotonic() + status_every_s
         self._waiting_since = None
-        face = self.face
+        faces, period_done = self._faces, self._period_done
         while not should_stop():
             if end_us is not None and self.plant.time_us >= end_us:
                 break
@@ -192,13 +231,15 @@ class PixhawkLoop:
                 self.budget -= 1
                 if self.budget == 0:
                     self.lockstep_periods += 1
-                    face.service_streams()
+                    for done in period_done:
+                        done()
                 continue
             wall = time.monotonic()
             if status is not None and wall >= next_status:
                 next_status = wall + status_every_s
                 status(self)
-            face.keep_alive(wall)
+            for face in faces:
+                face.keep_alive(wall)
             if self.engaged:
                 self._await_grant()
                 continue
@@ -232,7 +273,8 @@ class PixhawkLoop:
         n = 0
         while self.plant.time_us + self.step_us <= target and n < 50:
             self.step()
-            self.face.service_streams()
+            for face in self._faces:
+                face.service_streams()
             n += 1
         if target - self.plant.time_us > 200_000:  # machine too slow for real time: do not spiral
             self._rebase()
@@ -243,7 +285,8 @@ class PixhawkLoop:
 
     def _frozen_tick(self) -> None:
         schedule = self._rt_sim0 + int((time.monotonic() - self._rt_wall0) * 1e6)
-        self.face.service_streams(schedule_us=schedule)
+        for face in self._faces:
+            face.service_streams(schedule_us=schedule)
         if not self._pump():
             self._wait(0.002)
 
@@ -252,8 +295,10 @@ def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.
                            gcs_url: str | None = "udpout:127.0.0.1:14550", lockstep: bool = True,
                            realtime_factor: float = 1.0, params: dict | None = None, frozen_start: bool = False,
                            lockstep_wait_s: float = 0.5, system_id: int = 1, log=print,
-                           exchange_steps: int = 1, pipeline: bool = True, spin_s: float = 0.002) -> PixhawkLoop:
-    """Wire plant → HilBridge (``exchange_steps`` physics steps per exchange) → SoftwarePixhawk → MAVLink links.
+                           exchange_steps: int = 1, pipeline: bool = True, spin_s: float = 0.002,
+                           dds=None) -> PixhawkLoop:
+    """Wire plant → HilBridge (``exchange_steps`` physics steps per exchange) → SoftwarePixhawk → MAVLink links
+    (and, with ``dds`` a :class:`plant.pixhawk.dds.DdsConfig`, the DDS face instead of the offboard MAVLink link).
 
     The software Pixhawk's estimate is truth + error, so it needs no IMU at the physics rate: the CLI
     exchanges once per control period (5 physics steps at 1 kHz), which removes most of the per-step
@@ -274,7 +319,9 @@ def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.
     px = SoftwarePixhawk(airframe=af, output_names=plant.output_names, hil_link=px_end,
                          home=(cfg.home_lat_deg, cfg.home_lon_deg, cfg.home_alt_m),
                          in_air=str(cfg.initial).startswith("air"), seed=cfg.seed, params=params,
-                         sensor_noise=cfg.sensor_noise, system_id=system_id, log=log)
+                         sensor_noise=cfg.sensor_noise, system_id=system_id, log=log, dds=dds)
+    if dds is not None:
+        mavlink_url = None  # the offboard process speaks DDS; a ground station may stay on MAVLink
     links = []
     for name, url, rates in (("offboard", mavlink_url, ONBOARD_DEFAULT_HZ), ("gcs", gcs_url, GCS_DEFAULT_HZ)):
         if url:

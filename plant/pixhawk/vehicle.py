@@ -16,11 +16,15 @@ part             module                                      owns
 ``mavlink``      :mod:`plant.pixhawk.mavlink_face`           the MAVLink links, their streams
                                                              (:mod:`~plant.pixhawk.telemetry`), counters and
                                                              what it announces
+``dds``          :mod:`plant.pixhawk.dds`                    with ``dds=DdsConfig(...)``: PX4 v1.15+'s
+                                                             uXRCE-DDS face (its topics, counters); None
+                                                             without
 ===============  ==========================================  ===============================================
 
 The commander knows no protocol: the MAVLink face turns commands, mode changes and actuator setpoints into its
-calls (:class:`plant.pixhawk.commander.Commander`) and its events into HEARTBEAT and STATUSTEXT; a second face
-(uXRCE-DDS) would do the same beside it. The lockstep loop (:mod:`plant.pixhawk.runner`) runs the vehicle
+calls (:class:`plant.pixhawk.commander.Commander`) and its events into HEARTBEAT and STATUSTEXT; the DDS face does
+the same beside it, and makes the vehicle a PX4 v1.14+ one (the commander's ``loss_action_v1_16`` and
+``any_mode_disarmed`` rules) — its MAVLink face (a ground station) then speaks for that vehicle. The lockstep loop (:mod:`plant.pixhawk.runner`) runs the vehicle
 against the plant. Bad input is counted (:class:`PixhawkStats`), never fatal.
 """
 
@@ -29,7 +33,7 @@ from __future__ import annotations
 from dataclasses import dataclass, fields
 
 from plant.pixhawk.airframe import PixhawkAirframe
-from plant.pixhawk.commander import Commander
+from plant.pixhawk.commander import Commander, loss_action_v1_13, loss_action_v1_16
 from plant.pixhawk.estimator import Estimator, EstimatorConfig, LocalTangent
 from plant.pixhawk.flight import FlightStack
 from plant.pixhawk.hil_peer import HilPeer
@@ -81,11 +85,12 @@ class SoftwarePixhawk:
 
     def __init__(self, *, airframe: PixhawkAirframe, output_names, hil_link, home,
                  in_air: bool = False, seed: int = 0, params: dict | None = None, sensor_noise: bool = True,
-                 system_id: int = 1, log=print):
+                 system_id: int = 1, log=print, dds=None):
         """``airframe``: the autopilot's own figures (MAV_TYPE, Hold/Land geometry), from the plant's JSBSim
         model (:func:`plant.pixhawk.airframe.from_model`); ``home``: (lat, lon, alt) of the local origin; ``in_air``:
-        an air start (armed, in Hold)."""
+        an air start (armed, in Hold); ``dds``: a :class:`plant.pixhawk.dds.DdsConfig` for the DDS face."""
         names = tuple(output_names)
+        self.estimator_resets = 0  # estimator reconfigurations (VehicleOdometry.reset_counter)
         origin = LocalTangent(*home)
         self.estimator = Estimator(origin, EstimatorConfig(), seed)
         overrides = {"MAV_TYPE": airframe.mav_type, "SIM_SENS_NOISE": int(sensor_noise), "MAV_SYS_ID": system_id}
@@ -93,7 +98,10 @@ class SoftwarePixhawk:
         self.params = ParamStore(overrides, on_change=self._param_changed)
         self.estimator.configure(estimator_config(self.params))
         estimator = self.estimator
-        self.commander = Commander(self.params, preflight_ok=lambda: estimator.ready, in_air=in_air)
+        v1_14 = dds is not None
+        self.commander = Commander(self.params, preflight_ok=lambda: estimator.ready, in_air=in_air,
+                                   loss_action=loss_action_v1_16 if v1_14 else loss_action_v1_13,
+                                   any_mode_disarmed=v1_14)
         self.flight = FlightStack(commander=self.commander, estimator=estimator, params=self.params,
                                   navigator=Navigator(airframe, names, restart=in_air),
                                   land_detector=LandDetector(airframe, names, landed=not in_air), output_names=names)
@@ -103,10 +111,17 @@ class SoftwarePixhawk:
         self.mavlink = MavlinkFace(stats=PixhawkStats(), commander=self.commander, flight=self.flight,
                                    sensors=self.hil, estimator=estimator, params=self.params, home=origin,
                                    mav_type=airframe.mav_type, output_names=names, system_id=system_id, log=log)
+        self.dds = None
+        if dds is not None:
+            from plant.pixhawk.dds import DdsFace  # cyclonedds only when asked for
+            self.dds = DdsFace(dds, airframe=airframe, output_names=names, commander=self.commander,
+                               flight=self.flight, estimator=estimator, params=self.params, system_id=system_id,
+                               resets=lambda: self.estimator_resets, log=log)
 
     def _param_changed(self, name: str, value: float) -> None:
         if name.startswith("EST_") and hasattr(self, "params"):
             self.estimator.configure(estimator_config(self.params))
+            self.estimator_resets += 1
 
     # ------------------------------------------- what the command line uses
     @property
