@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 
 from cyclonedds.core import InstanceState, ReadCondition, SampleState, ViewState, WaitSet
 
+import px4dds.types.fastcdr  # noqa: F401  (fast decoders for the fmu/in samples read every period)
 from px4dds.config import LOOPBACK, DdsNetwork, open_participant
 from px4dds.endpoints import px4_side
 from px4dds.topics import check_namespace, set_topic_names
