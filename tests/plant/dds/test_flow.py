@@ -69,7 +69,7 @@ def _wrench_level_and_leaving(peer):
 
 def _other_commands(peer):
     """(A step after each: the plant falls back to real time after 0.5 s of wall time without a period.)"""
-    assert peer.command(ARM, 1, target=(7, 1), timeout_s=0.3) is None  # not for us: no answer
+    assert peer.command(ARM, 1, target=(7, 1), timeout_s=0.15) is None  # not for us: no answer
     peer.step((0.5,) * 4)
     assert peer.command(512, 33).result == CmdResult.UNSUPPORTED
     peer.step((0.5,) * 4)

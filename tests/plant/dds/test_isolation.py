@@ -49,7 +49,9 @@ def test_two_plants_side_by_side_are_isolated_and_one_seed_flies_the_same_to_the
         with pytest.raises(NoVehicleError, match="uav_2"):  # another namespace on the same domain: nobody
             wait_for_vehicle(a.participant, a.ms, "uav_2", timeout_s=1.5)
         flight_a = _fly(a)
-        flight_b = _fly(b)
-        sa, sb = stop(pa), stop(pb)
+        sa = stop(pa)  # (engaged and left waiting, it would fall back to real time after 0.5 s)
+        flight_b = _fly(b)  # b was frozen meanwhile: its first period is its world's first
+        sb = stop(pb)
     assert len(flight_a) == 365 and flight_a == flight_b
-    assert sa["dds"]["grants"] == sb["dds"]["grants"] == 365 and sa["lockstep_fallbacks"] == 0
+    assert sa["dds"]["grants"] == sb["dds"]["grants"] == 365
+    assert sa["lockstep_fallbacks"] == sb["lockstep_fallbacks"] == 0
