@@ -112,6 +112,7 @@ class DdsTelemetry:
     def _slow(self, now: int, clock: int) -> None:
         if clock >= self._next_status:
             self.status()
+            self._next_status = clock + STATUS_INTERVAL_US  # (a frozen start's clock is not the vehicle's)
         landed = self._flight.landed
         if landed != self._landed or clock >= self._next_land:
             self._next_land = clock + LAND_INTERVAL_US
