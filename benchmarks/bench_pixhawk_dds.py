@@ -51,7 +51,7 @@ def child(argv) -> int:
     import signal
 
     from plant.physics.model import Plant, PlantConfig
-    from plant.pixhawk.dds import DdsConfig
+    from plant.pixhawk.dds.face import DdsConfig
     from plant.pixhawk.runner import build_software_pixhawk
     link, airframe, spin_s, target = argv
     cfg = PlantConfig(airframe=airframe, initial=_initial(airframe))

@@ -50,6 +50,7 @@ import signal
 import sys
 import time
 
+from plant.pixhawk.dds import options as dds_options
 from plant.pixhawk.params import PARAMS, READ_ONLY, SENSOR_MIRRORS
 from plant.transport import TransportError
 
@@ -97,14 +98,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="hil mode: a PX4 that reconnects flies on from where the last one left the vehicle "
                         "(default: the plant starts over at its initial condition)")
     p.add_argument("--sysid", type=int, default=1)
-    d = p.add_argument_group("uXRCE-DDS (pixhawk mode)")
-    d.add_argument("--dds", action="store_true", help="speak PX4 v1.15+'s uXRCE-DDS to the offboard process")
-    d.add_argument("--dds-domain", default=None, metavar="N", help="DDS domain id 0..232 (default 0)")
-    d.add_argument("--dds-namespace", default=None, metavar="NS", help="topic namespace, e.g. uav_1")
-    d.add_argument("--px4", default=None, metavar="VERSION",
-                   help="PX4 message set: 1.15, 1.16 (default), 1.17, 1.18/main, or 1.14 (no actuator topics)")
-    d.add_argument("--dds-iface", default=None, metavar="IFACE", help="network interface (default loopback)")
-    d.add_argument("--dds-peer", action="append", default=[], metavar="ADDR", help="unicast discovery peer")
+    dds_options.add_arguments(p)
     p.add_argument("--duration", type=float, default=None, help="stop after this much simulation time [s]")
     p.add_argument("--ready-file", default=None)
     p.add_argument("--quiet", action="store_true")
@@ -132,34 +126,6 @@ def _split_sets(items):
             raise ValueError(f"--set {name}: read-only parameter{hint}")
         (params if name in PARAM_NAMES else plant_sets)[name] = _value(value)
     return params, plant_sets
-
-
-def _dds_config(args):
-    """The DdsConfig of ``--dds ...``, None without ``--dds``; ValueError naming the option otherwise."""
-    given = [f"--{n.replace('_', '-')}" for n in ("dds_domain", "dds_namespace", "px4", "dds_iface")
-             if getattr(args, n) is not None] + (["--dds-peer"] if args.dds_peer else [])
-    if not args.dds:
-        if given:
-            raise ValueError(f"{given[0]} needs --dds")
-        return None
-    if args.mode != "pixhawk":
-        raise ValueError("--dds: only in --mode pixhawk (in hil mode PX4 itself speaks to the offboard process)")
-    from px4dds.config import ConfigError, check_domain_id
-    from px4dds.topics import TopicNameError, check_namespace
-    from px4dds.version import VersionError, parse_px4_version
-    from plant.pixhawk.dds import DdsConfig
-    try:
-        domain = check_domain_id(int(args.dds_domain)) if args.dds_domain is not None else 0
-    except (ValueError, ConfigError) as e:
-        raise ValueError(f"--dds-domain {args.dds_domain!r}: {e}") from None
-    for opt, check in (("--dds-namespace", lambda: check_namespace(args.dds_namespace)),
-                       ("--px4", lambda: parse_px4_version(args.px4))):
-        try:
-            check()
-        except (TopicNameError, VersionError) as e:
-            raise ValueError(f"{opt}: {e}") from None
-    return DdsConfig(parse_px4_version(args.px4), domain, check_namespace(args.dds_namespace), args.dds_iface,
-                     tuple(args.dds_peer) or ("127.0.0.1",))
 
 
 def _home(text: str) -> tuple[float, float, float]:
@@ -196,7 +162,7 @@ def main(argv=None) -> int:
     try:
         params, plant_sets = _split_sets(args.sets)
         lat, lon, alt = _home(args.home)
-        dds = _dds_config(args)
+        dds = dds_options.config(args)
     except ValueError as e:
         print(f"unicontrol-plant: {e}", file=sys.stderr)
         return 2

@@ -46,13 +46,10 @@ Speed in lockstep (``pipeline``, ``spin_s``):
   The poll yields the core between tries (``sched_yield``): on a busy machine the runnable processes go
   first, so two simulations side by side on two cores do not starve each other.
 
-Over DDS (``pixhawk.dds``, :mod:`plant.pixhawk.dds`): the DDS face replaces the offboard MAVLink link; its
-ActuatorMotors (or, at the thrust_and_torque level, VehicleTorqueSetpoint) samples grant the periods exactly as
-SET_ACTUATOR_CONTROL_TARGET does, their ``timestamp`` giving the period. The spin polls its WaitSet beside the
-links' file descriptors (``ready``, non-blocking); the sleep waits on the WaitSet (Cyclone cannot wait on a file
-descriptor), in slices of 10 ms while MAVLink links (a ground station) are open, whose messages are taken
-between the slices. A face's ``period_done`` (the DDS face's odometry of the period) stands in for its
-``service_streams`` at a period's end.
+Over DDS (``pixhawk.dds``, :mod:`plant.pixhawk.dds`) the DDS face replaces the offboard MAVLink link and grants
+periods as SET_ACTUATOR_CONTROL_TARGET does (``pump`` returns the granting sample's stamp). The spin polls its
+WaitSet beside the links (``ready``); the sleep waits on the WaitSet, in 10 ms slices while a MAVLink link (a
+ground station) is open. A face's ``period_done`` replaces its ``service_streams`` at a period's end.
 """
 
 from __future__ import annotations
@@ -182,39 +179,26 @@ class PixhawkLoop:
                 face.service_streams_ahead(t + steps * self.step_us, t + self.step_us)
 
     def _wait(self, timeout: float, spin: bool = False) -> None:
-        """Sleep until a link has input or ``timeout``; with ``spin``, poll for up to ``spin_s`` first."""
-        dds = self.dds
-        if dds is not None:
-            self._wait_dds(dds, timeout, spin)
-            return
-        if spin and self.spin_s > 0 and self._fds and timeout > 0:
-            ready, clock, pause = self._poller.poll, time.perf_counter, _yield
+        """Sleep until a link (or the DDS face) has input or ``timeout``; with ``spin``, poll for up to ``spin_s``
+        first."""
+        dds, fds = self.dds, self._fds
+        if spin and self.spin_s > 0 and timeout > 0 and (fds or dds is not None):
+            poll, clock, pause = self._poller.poll, time.perf_counter, _yield
+            ready = dds.ready if dds is not None else None
             end = clock() + min(timeout, self.spin_s)
             while clock() < end:
-                if ready(0):
+                if (fds and poll(0)) or (ready is not None and ready()):
                     return
                 pause()  # a busy machine: let the runnable processes (the peer) go first
             timeout -= self.spin_s
-        if timeout > 0 and self._fds:
-            select.select(self._fds, [], [], timeout)
-        elif timeout > 0:
-            time.sleep(timeout)
-
-    def _wait_dds(self, dds, timeout: float, spin: bool) -> None:
-        """As :meth:`_wait`, with the DDS face's WaitSet beside the links (module docstring)."""
         if timeout <= 0:
             return
-        fds, poll = self._fds, self._poller.poll
-        if spin and self.spin_s > 0:
-            clock, pause, ready = time.perf_counter, _yield, dds.ready
-            end = clock() + min(timeout, self.spin_s)
-            while clock() < end:
-                if ready() or (fds and poll(0)):
-                    return
-                pause()
-            timeout -= self.spin_s
-        if timeout > 0:
-            dds.wait(min(timeout, 0.01) if fds else timeout)
+        if dds is not None:
+            dds.wait(min(timeout, 0.01) if fds else timeout)  # Cyclone cannot wait on a file descriptor
+        elif fds:
+            select.select(fds, [], [], timeout)
+        else:
+            time.sleep(timeout)
 
     # ---------------------------------------------------------------- loop
     def run(self, should_stop, max_sim_s: float | None = None, status=None, status_every_s: float = 1.0) -> None:
@@ -298,7 +282,7 @@ def build_software_pixhawk(plant, cfg, *, mavlink_url: str | None = "udpout:127.
                            exchange_steps: int = 1, pipeline: bool = True, spin_s: float = 0.002,
                            dds=None) -> PixhawkLoop:
     """Wire plant → HilBridge (``exchange_steps`` physics steps per exchange) → SoftwarePixhawk → MAVLink links
-    (and, with ``dds`` a :class:`plant.pixhawk.dds.DdsConfig`, the DDS face instead of the offboard MAVLink link).
+    (and, with ``dds`` a :class:`plant.pixhawk.dds.face.DdsConfig`, the DDS face instead of the offboard MAVLink link).
 
     The software Pixhawk's estimate is truth + error, so it needs no IMU at the physics rate: the CLI
     exchanges once per control period (5 physics steps at 1 kHz), which removes most of the per-step

@@ -88,7 +88,7 @@ class SoftwarePixhawk:
                  system_id: int = 1, log=print, dds=None):
         """``airframe``: the autopilot's own figures (MAV_TYPE, Hold/Land geometry), from the plant's JSBSim
         model (:func:`plant.pixhawk.airframe.from_model`); ``home``: (lat, lon, alt) of the local origin; ``in_air``:
-        an air start (armed, in Hold); ``dds``: a :class:`plant.pixhawk.dds.DdsConfig` for the DDS face."""
+        an air start (armed, in Hold); ``dds``: a :class:`plant.pixhawk.dds.face.DdsConfig` for the DDS face."""
         names = tuple(output_names)
         self.estimator_resets = 0  # estimator reconfigurations (VehicleOdometry.reset_counter)
         origin = LocalTangent(*home)
@@ -113,7 +113,7 @@ class SoftwarePixhawk:
                                    mav_type=airframe.mav_type, output_names=names, system_id=system_id, log=log)
         self.dds = None
         if dds is not None:
-            from plant.pixhawk.dds import DdsFace  # cyclonedds only when asked for
+            from plant.pixhawk.dds.face import DdsFace  # cyclonedds only when asked for
             self.dds = DdsFace(dds, airframe=airframe, output_names=names, commander=self.commander,
                                flight=self.flight, estimator=estimator, params=self.params, system_id=system_id,
                                resets=lambda: self.estimator_resets, log=log)

@@ -4,8 +4,9 @@ face (:mod:`plant.pixhawk.mavlink_face`) and calling the same parts (commander, 
 ==============  =========================================================================================
 module          what
 ==============  =========================================================================================
-``face``        :class:`DdsFace`: participant, PX4's side of the bridge (px4dds), the WaitSet, samples in
-                write order, the lockstep runner's hooks; :class:`DdsConfig`
+``face``        ``DdsFace``: participant, PX4's side of the bridge (px4dds), the WaitSet, samples in
+                write order, the lockstep runner's hooks; ``DdsConfig``
+``options``     ``unicontrol-plant``'s ``--dds`` options → DdsConfig
 ``intake``      OffboardControlMode → offboard signal; ActuatorMotors/Servos (direct_actuator) and
                 VehicleThrust/TorqueSetpoint (thrust_and_torque) → outputs; lockstep grants
 ``allocator``   PX4's control allocation (effectiveness, pseudo-inverse normalisation, thrust curve)
@@ -17,9 +18,5 @@ module          what
 ==============  =========================================================================================
 
 Each module docstring names the PX4-Autopilot source it follows. Contract with the offboard side:
-.dev/DDS-CONTRACT.md.
+.dev/DDS-CONTRACT.md. (Nothing is imported here: cyclonedds loads only when a DDS face is made.)
 """
-
-from plant.pixhawk.dds.face import DdsConfig, DdsFace
-
-__all__ = ["DdsConfig", "DdsFace"]
