@@ -4,6 +4,10 @@ OFFBOARD, NaN and negative motors, commands not for us, the thrust_and_torque le
 
 from __future__ import annotations
 
+import math
+
+import pytest
+
 from px4dds.discovery import wait_for_vehicle
 from px4dds.types.constants import ArmingState, CmdResult, NavState, VehicleCmd
 
@@ -36,6 +40,9 @@ def _enter_offboard(peer):
     odo = peer.steps(200, (0.62,) * 4)[-1]  # 1 s of climb on direct actuators
     assert odo.position[2] < z0 - 0.5 and odo.velocity[2] < -0.5  # NED: up is negative
     assert odo.pose_frame == 1 and odo.velocity_frame == 1 and odo.timestamp - odo.timestamp_sample == 5000
+    tilt, yaw = math.radians(0.5) ** 2, math.radians(2.0) ** 2  # the estimate's configured sigmas, squared
+    assert odo.position_variance == pytest.approx([0.25, 0.25, 0.09]) and odo.reset_counter == 0
+    assert odo.orientation_variance == pytest.approx([tilt, tilt, yaw]) and abs(sum(x * x for x in odo.q) - 1) < 1e-6
     peer.steps(2, (NAN, -0.5, 0.62, 0.62))  # two motors off (NaN; negative on a non-reversible motor)
 
 

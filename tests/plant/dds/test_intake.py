@@ -104,3 +104,10 @@ def test_thrust_and_torque_runs_px4s_allocator_on_the_torque():
     intake.thrust(VehicleThrustSetpoint(xyz=[0.0, 0.0, -1.0]))
     intake.torque(VehicleTorqueSetpoint(xyz=[0.5, 0.0, 0.0]))  # more than the rotors can give: clipped
     assert st.wrench_saturated == 1 and max(px.flight.setpoint) == 1.0
+
+
+def test_an_estimator_reconfiguration_counts_as_a_reset():
+    px, _, _ = vehicle()
+    px.params.set("EST_YAW_SD", 3.0)  # VehicleOdometry.reset_counter: the estimate jumps
+    px.params.set("MPC_LAND_SPEED", 1.0)  # not an estimator parameter
+    assert px.estimator_resets == 1
