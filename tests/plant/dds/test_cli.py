@@ -10,6 +10,7 @@ import sys
 
 import pytest
 
+from plant.cli import main
 from tests.plant.dds.peer import OffboardPeer, free_domain, stop
 from tests.plant.mav_peer import ROOT, MavClient, start_plant
 
@@ -40,11 +41,16 @@ def test_ready_names_domain_namespace_and_set_and_a_gcs_stays_on_mavlink():
     (["--px4", "1.16"], ["--px4", "needs --dds"]),
     (["--dds", "--mode", "hil"], ["--dds", "pixhawk"]),
 ])
-def test_bad_dds_options_exit_2_naming_the_option(args, words):
-    r = subprocess.run([sys.executable, "-m", "plant", "--airframe", "quadrotor", *args], cwd=ROOT,
-                       capture_output=True, text=True, timeout=60)
-    assert r.returncode == 2 and all(w in r.stderr for w in words), r.stderr
-    assert "Traceback" not in r.stderr and not any(l.startswith("READY") for l in r.stdout.splitlines())
+def test_bad_dds_options_exit_2_naming_the_option(args, words, capsys):
+    assert main(["--airframe", "quadrotor", *args]) == 2  # refused before anything is built
+    out, err = capsys.readouterr()
+    assert all(w in err for w in words) and err.startswith("unicontrol-plant: ") and "READY" not in out, err
+
+
+def test_a_bad_option_from_the_command_line_is_exit_2():
+    r = subprocess.run([sys.executable, "-m", "plant", "--airframe", "quadrotor", "--dds", "--dds-domain", "-1"],
+                       cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "--dds-domain" in r.stderr and "Traceback" not in r.stderr
 
 
 def test_stats_json_is_one_line():
