@@ -17,6 +17,14 @@ here: it is refused with a message naming ``tcpin:``. A UDP link answers one par
 destination, ``udpin`` the first sender of a valid MAVLink 2 frame (replaced after 3 s of its silence);
 datagrams from anyone else are dropped and counted (mavio/udp.py).
 
+``--dds``: the software Pixhawk is a PX4 v1.15+ towards the offboard process over uXRCE-DDS instead of MAVLink
+(plant/pixhawk/dds/: PX4's topics, types and QoS of ``--px4 1.15|1.16|1.17|1.18`` — default 1.16, the newest
+stable —, or ``--px4 1.14``, a vehicle without actuator_motors for the offboard side's refusal), on DDS domain
+``--dds-domain N`` (default 0) under ``--dds-namespace uav_N`` (default none); Cyclone stays on 127.0.0.1
+unless ``--dds-iface ADDRESS|NAME`` names an interface (``--dds-peer ADDRESS``: unicast discovery peers).
+Lockstep as over MAVLink: one period per ActuatorMotors (thrust_and_torque: VehicleTorqueSetpoint). A
+``--gcs`` MAVLink link may stay. READY then says ``dds_domain=N dds_namespace=NS px4=1.16 dds_iface=...``.
+
 ``--set NAME=VALUE`` sets a software-Pixhawk parameter when NAME is one (e.g. ``COM_OF_LOSS_T``,
 ``EST_POS_NE_SD``; see plant/pixhawk/params.py), otherwise a plant parameter (model mismatch,
 sensor knobs: plant/physics/params.py, plant/sensors/models.py).
@@ -50,6 +58,7 @@ import time
 
 from mavio import LinkUrlError, TransportError, parse_url
 from mavio.url import refuse_old_tcp_server
+from plant.pixhawk.dds import options as dds_options
 from plant.pixhawk.params import PARAMS, READ_ONLY, SENSOR_MIRRORS
 
 PARAM_NAMES = {p.name for p in PARAMS}
@@ -98,6 +107,7 @@ def _parser() -> argparse.ArgumentParser:
                    help="hil mode: a PX4 that reconnects flies on from where the last one left the vehicle "
                         "(default: the plant starts over at its initial condition)")
     p.add_argument("--sysid", type=int, default=1)
+    dds_options.add_arguments(p)
     p.add_argument("--duration", type=float, default=None, help="stop after this much simulation time [s]")
     p.add_argument("--ready-file", default=None)
     p.add_argument("--quiet", action="store_true")
@@ -163,6 +173,7 @@ def main(argv=None) -> int:
         lat, lon, alt = _home(args.home)
         for option, url in (("--mavlink", args.mavlink), ("--gcs", args.gcs), ("--hil", args.hil)):
             refuse_old_tcp_server(option, url)
+        dds = dds_options.config(args)
     except ValueError as e:
         print(f"unicontrol-plant: {e}", file=sys.stderr)
         return 2
@@ -186,7 +197,7 @@ def main(argv=None) -> int:
     try:
         if args.mode == "hil":
             return _run_hil(args, plant, stop, log)
-        return _run_pixhawk(args, plant, cfg, params, stop, log)
+        return _run_pixhawk(args, plant, cfg, params, stop, log, dds)
     except (TransportError, LinkUrlError) as e:
         print(f"unicontrol-plant: {e}", file=sys.stderr)
         return 2
@@ -212,14 +223,25 @@ def _status_writer(quiet: bool):
     return write
 
 
-def _run_pixhawk(args, plant, cfg, params, stop, log) -> int:
+def _run_pixhawk(args, plant, cfg, params, stop, log, dds=None) -> int:
     from plant.pixhawk.runner import build_software_pixhawk
     gcs = None if args.gcs.lower() == "none" else args.gcs
     exchange_steps = max(1, int(round(args.exchange_ms * args.physics_hz / 1000.0)))
-    loop = build_software_pixhawk(plant, cfg, mavlink_url=args.mavlink, gcs_url=gcs, lockstep=args.lockstep,
-                                  params=params, frozen_start=args.frozen_start, system_id=args.sysid, log=log,
-                                  exchange_steps=exchange_steps)
+    dds_errors = ()
+    if dds is not None:
+        from cyclonedds.core import DDSException
+        dds_errors = (DDSException,)
+    try:
+        loop = build_software_pixhawk(plant, cfg, mavlink_url=args.mavlink, gcs_url=gcs, lockstep=args.lockstep,
+                                      params=params, frozen_start=args.frozen_start, system_id=args.sysid, log=log,
+                                      exchange_steps=exchange_steps, dds=dds)
+    except dds_errors as e:  # the domain / interface could not be used
+        print(f"unicontrol-plant: --dds on domain {dds.domain} (--dds-iface {dds.interface or '127.0.0.1'}): {e}",
+              file=sys.stderr)
+        return 2
     fields = {"mode": "pixhawk", "airframe": args.airframe}
+    if loop.px.dds is not None:
+        fields.update(loop.px.dds.describe())
     for name, link in loop.px.links.items():
         fields[name if name == "gcs" else "mavlink"] = link.transport.url.text
         fields[("gcs" if name == "gcs" else "mavlink") + "_local_port"] = _local_port(link.transport)
@@ -231,15 +253,18 @@ def _run_pixhawk(args, plant, cfg, params, stop, log) -> int:
         px, t = lp.px, lp.plant.time_us / 1e6
         tr = lp.plant.truth
         bad = sum(l.stats.bad_frames + l.stats.unknown_ids + l.transport.stats.foreign_datagrams for l in lp.links)
+        sp = px.stats.setpoints if px.dds is None else px.dds.stats.motors + px.dds.stats.torque_setpoints
         write(f"t={t:8.2f}s x{t / max(1e-9, time.monotonic() - wall0):5.2f} {lp.mode:8s} {px.mode_name():8s} "
               f"{'ARMED' if px.armed else 'disarmed'} alt={tr.alt_msl_m - cfg.home_alt_m:7.2f}m "
-              f"sp={px.stats.setpoints} bad={bad} fs={px.stats.failsafes}")
+              f"sp={sp} bad={bad} fs={px.stats.failsafes}")
     try:
         loop.run(stop, max_sim_s=args.duration, status=status)
     finally:
         stats = loop.px.stats.as_dict()
         stats.update(sim_time_s=loop.plant.time_us / 1e6, lockstep_periods=loop.lockstep_periods,
                      lockstep_fallbacks=loop.fallbacks, hil_lockstep_timeouts=loop.bridge.stats.lockstep_timeouts)
+        if loop.px.dds is not None:
+            stats["dds"] = loop.px.dds.stats.as_dict()
         if not args.quiet and sys.stderr.isatty():
             sys.stderr.write("\n")
         try:
