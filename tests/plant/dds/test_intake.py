@@ -10,7 +10,7 @@ import pytest
 from px4dds.types.messages import (ActuatorMotors, ActuatorServos8, OffboardControlMode, VehicleThrustSetpoint,
                                    VehicleTorqueSetpoint)
 
-from plant.link import InProcessLink
+from mavio import InProcessLink
 from plant.physics.model import Plant, PlantConfig
 from plant.pixhawk.airframe import from_model
 from plant.pixhawk.commander import Result
